@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.21)
+
+# The version lives in one place: include/shoal/version.hpp.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/shoal/version.hpp" _shoal_version_line
+     REGEX "version_string = \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" _shoal_version "${_shoal_version_line}")
+
+project(shoal VERSION ${_shoal_version} LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 SPH for free-surface and non-Newtonian flows")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(PROJECT_IS_TOP_LEVEL)
+  set(_shoal_top ON)
+else()
+  set(_shoal_top OFF)
+endif()
+option(SHOAL_BUILD_TESTS "Build the shoal test suite" ${_shoal_top})
+option(SHOAL_BUILD_EXAMPLES "Build the shoal example drivers" ${_shoal_top})
+option(SHOAL_BUILD_BENCH "Build the shoal microbenchmarks" ${_shoal_top})
+option(SHOAL_USE_OPENMP "Parallelise particle loops with OpenMP when available" ON)
+option(SHOAL_WARNINGS_AS_ERRORS "Treat warnings as errors in shoal's own tests, examples and benchmarks" OFF)
+option(SHOAL_INSTALL "Generate the install target" ${_shoal_top})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(shoal INTERFACE)
+add_library(shoal::shoal ALIAS shoal)
+target_compile_features(shoal INTERFACE cxx_std_20)
+target_include_directories(shoal INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(shoal INTERFACE Eigen3::Eigen)
+
+set(SHOAL_WITH_OPENMP OFF)
+if(SHOAL_USE_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(shoal INTERFACE OpenMP::OpenMP_CXX)
+    set(SHOAL_WITH_OPENMP ON)
+  endif()
+endif()
+message(STATUS "shoal ${PROJECT_VERSION}: OpenMP ${SHOAL_WITH_OPENMP}")
+
+# Warning flags for shoal's own targets (never forced on consumers).
+add_library(shoal_warnings INTERFACE)
+target_compile_options(shoal_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${SHOAL_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(SHOAL_INSTALL)
+  install(DIRECTORY include/shoal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS shoal EXPORT shoalTargets)
+  set(SHOAL_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/shoal)
+  install(EXPORT shoalTargets NAMESPACE shoal:: DESTINATION ${SHOAL_CMAKE_DIR})
+  configure_package_config_file(cmake/shoalConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/shoalConfig.cmake
+    INSTALL_DESTINATION ${SHOAL_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/shoalConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/shoalConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/shoalConfigVersion.cmake
+          DESTINATION ${SHOAL_CMAKE_DIR})
+endif()
+
+if(SHOAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHOAL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SHOAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,133 @@
+// summation_density: the first shoal driver. Builds a water column on a jittered lattice,
+// finds neighbours with a cell list, and computes the SPH summation density
+// rho_i = sum_j m_j W_ij with a chosen kernel, reporting its error and the throughput.
+//
+//   summation_density [--kernel cubic|wendland-c2|wendland-c4|quintic] [--dx M] [--h-over-dx R]
+//                     [--width M] [--height M] [--jitter FRACTION] [--threads N]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <shoal/shoal.hpp>
+
+namespace {
+
+struct Options {
+    std::string kernel = "cubic";
+    double dx = 0.01, h_over_dx = 1.3, width = 1.0, height = 2.0, jitter = 0.05;
+    int threads = shoal::max_threads();
+};
+
+double to_number(std::string_view option, const char* text) {
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (end == text || *end != '\0') throw shoal::invalid_argument("option " + std::string(option) + ": '" + text + "' is not a number");
+    return v;
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int a = 1; a < argc; ++a) {
+        const std::string_view arg = argv[a];
+        if (arg == "--help") {
+            std::puts("usage: summation_density [--kernel cubic|wendland-c2|wendland-c4|quintic] [--dx M] [--h-over-dx R]\n"
+                      "                         [--width M] [--height M] [--jitter FRACTION] [--threads N]");
+            std::exit(0);
+        }
+        if (a + 1 >= argc) throw shoal::invalid_argument("option " + std::string(arg) + " needs a value");
+        const char* value = argv[++a];
+        if (arg == "--kernel") o.kernel = value;
+        else if (arg == "--dx") o.dx = to_number(arg, value);
+        else if (arg == "--h-over-dx") o.h_over_dx = to_number(arg, value);
+        else if (arg == "--width") o.width = to_number(arg, value);
+        else if (arg == "--height") o.height = to_number(arg, value);
+        else if (arg == "--jitter") o.jitter = to_number(arg, value);
+        else if (arg == "--threads") o.threads = static_cast<int>(to_number(arg, value));
+        else throw shoal::invalid_argument("unknown option " + std::string(arg) + " (see --help)");
+    }
+    shoal::require_positive("--dx", o.dx);
+    shoal::require_in_range("--h-over-dx", o.h_over_dx, 1.0, 2.5);
+    shoal::require_positive("--width", o.width);
+    shoal::require_positive("--height", o.height);
+    shoal::require_in_range("--jitter", o.jitter, 0.0, 0.5);
+    if (o.kernel != "cubic" && o.kernel != "wendland-c2" && o.kernel != "wendland-c4" && o.kernel != "quintic")
+        throw shoal::invalid_argument("option --kernel: '" + o.kernel + "' is invalid; valid: cubic, wendland-c2, wendland-c4, quintic");
+    shoal::set_threads(o.threads);
+    return o;
+}
+
+template <class Kernel>
+int run(const Options& o) {
+    using P = shoal::ParticlesFor<2, double>;
+    const double rho0 = 1000.0, h = o.h_over_dx * o.dx;
+    const int nx = static_cast<int>(o.width / o.dx), ny = static_cast<int>(o.height / o.dx);
+    P particles(static_cast<std::size_t>(nx) * ny);
+    auto x = particles[shoal::field::position];
+    auto m = particles[shoal::field::mass];
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> jitter(-o.jitter * o.dx, o.jitter * o.dx);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t k = static_cast<std::size_t>(i) * ny + j;
+            x[k] = {(i + 0.5) * o.dx + jitter(rng), (j + 0.5) * o.dx + jitter(rng)};
+            m[k] = rho0 * o.dx * o.dx;
+        }
+    const auto t0 = std::chrono::steady_clock::now();
+    shoal::CellList<2> cells;
+    cells.build(particles[shoal::field::position], shoal::support_radius<Kernel>(h));
+    particles.permute(cells.space_filling_order());
+    cells.update(particles[shoal::field::position]);
+
+    const Kernel kernel{};
+    auto rho = particles[shoal::field::density];
+    const auto mass = particles[shoal::field::mass];
+    const auto n = static_cast<std::ptrdiff_t>(particles.size());
+    SHOAL_OMP(parallel for schedule(static))
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+        double sum = mass[i] * kernel.W(0.0, h);
+        cells.for_each_neighbour(static_cast<std::size_t>(i), [&](std::size_t j, const shoal::Vec<double, 2>&, double r2) {
+            sum += mass[j] * kernel.W(std::sqrt(r2), h);
+        });
+        rho[i] = sum;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Interior particles (a full support away from the column's edges) should have rho close to rho0.
+    const double margin = shoal::support_radius<Kernel>(h);
+    double max_err = 0.0;
+    std::size_t interior = 0;
+    const auto xs = particles[shoal::field::position];
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (xs[i][0] < margin || xs[i][0] > o.width - margin || xs[i][1] < margin || xs[i][1] > o.height - margin) continue;
+        max_err = std::max(max_err, std::abs(rho[i] / rho0 - 1.0));
+        ++interior;
+    }
+    std::printf("kernel=%s particles=%zu interior=%zu max_interior_density_error=%.4e\n", o.kernel.c_str(), particles.size(),
+                interior, max_err);
+    std::fprintf(stderr, "summary: particles=%zu threads=%d wall_s=%.4f particles_per_s=%.4g\n", particles.size(),
+                 shoal::max_threads(), seconds, static_cast<double>(particles.size()) / seconds);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const Options o = parse(argc, argv);
+        if (o.kernel == "cubic") return run<shoal::CubicSpline<2>>(o);
+        if (o.kernel == "wendland-c2") return run<shoal::WendlandC2<2>>(o);
+        if (o.kernel == "wendland-c4") return run<shoal::WendlandC4<2>>(o);
+        return run<shoal::QuinticSpline<2>>(o);
+    } catch (const shoal::invalid_argument& e) {
+        std::fprintf(stderr, "summation_density: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "summation_density: %s\n", e.what());
+        return 3;
+    }
+}

@@ -1,0 +1,285 @@
+#pragma once
+/// \file
+/// \brief Uniform-grid cell-linked list with a counting sort of particles by cell.
+///
+/// Build: each particle gets the cell of side >= radius it falls in; a counting sort puts the
+/// particle ids (and a copy of their positions) in cell order, so the sweep over the 3^D stencil
+/// reads contiguous memory; the three cells of a stencil row along x are one contiguous range.
+/// `for_each_pair` visits each unordered pair once by scanning only later slots (a half stencil
+/// in effect). `space_filling_order()` gives a Morton (Z-order) permutation of the particles that
+/// callers apply to their own arrays (`Particles::permute`) for cache locality, then rebuild.
+///
+/// Bounds: on open axes the grid grows to the particles' bounding box; on closed and periodic
+/// axes a particle outside [lo, hi] (resp. [lo, hi)) is refused with `out_of_domain` naming its
+/// index and position.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <span>
+#include <vector>
+
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/vec.hpp"
+#include "shoal/neighbours/detail/checks.hpp"
+
+namespace shoal {
+
+/// \brief Cell-linked-list neighbour search (see the file comment).
+template <int Dim, class Scalar = double>
+class CellList {
+public:
+    static constexpr int dim = Dim;
+    using scalar_type = Scalar;
+    using vec_type = Vec<Scalar, Dim>;
+    using index_type = std::uint32_t;
+
+    explicit CellList(Domain<Dim, Scalar> domain = {}) : domain_(domain) {
+        domain_.validate();
+        periodic_ = domain_.any_periodic();
+    }
+
+    /// \brief Sets the radius and bins the particles. Throws `invalid_argument` on a bad radius
+    /// or non-finite position, `out_of_domain` on a particle outside closed/periodic bounds.
+    void build(std::span<const vec_type> x, Scalar radius) {
+        detail::check_search_radius(domain_, radius);
+        radius_ = radius;
+        update(x);
+    }
+
+    /// \brief Re-bins moved particles with the same radius, reusing all allocated memory.
+    void update(std::span<const vec_type> x) {
+        if (x.size() >= std::numeric_limits<index_type>::max())
+            throw_invalid("particle count", x.size(), "< 2^32 - 1");
+        domain_.check_positions(x);
+        setup_grid(x);
+        bin(x);
+    }
+
+    [[nodiscard]] std::size_t size() const { return ids_.size(); }
+    [[nodiscard]] Scalar radius() const { return radius_; }
+    [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return domain_; }
+    [[nodiscard]] std::array<int, Dim> cells_per_axis() const { return ncell_; }
+    [[nodiscard]] std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+    /// \brief Particle ids in cell order (slot -> id).
+    [[nodiscard]] std::span<const index_type> sorted_ids() const { return ids_; }
+
+    template <class F>
+    void for_each_neighbour(std::size_t i, F&& f) const {
+        const index_type s = slot_of_[i];
+        if (periodic_)
+            scan<true>(s, 0, f);
+        else
+            scan<false>(s, 0, f);
+    }
+
+    template <class F>
+    void for_each_pair(F&& f) const {
+        const auto n = static_cast<index_type>(ids_.size());
+        for (index_type s = 0; s < n; ++s) {
+            const std::size_t i = ids_[s];
+            auto g = [&](std::size_t j, const vec_type& d, Scalar r2) { f(i, j, d, r2); };
+            if (periodic_)
+                scan<true>(s, s + 1, g);
+            else
+                scan<false>(s, s + 1, g);
+        }
+    }
+
+    /// \brief A permutation of the particles along a Morton (Z-order) curve over the cells;
+    /// ties keep ascending particle order. Apply it with `Particles::permute`, then `update`.
+    [[nodiscard]] std::vector<std::size_t> space_filling_order() const {
+        const std::size_t ncells = cell_count();
+        std::vector<std::uint64_t> key(ncells);
+        std::vector<index_type> cells(ncells);
+        for (std::size_t c = 0; c < ncells; ++c) {
+            key[c] = morton_key(coords_of(static_cast<index_type>(c)));
+            cells[c] = static_cast<index_type>(c);
+        }
+        std::sort(cells.begin(), cells.end(), [&](index_type a, index_type b) { return key[a] < key[b]; });
+        std::vector<std::size_t> order;
+        order.reserve(ids_.size());
+        for (index_type c : cells)
+            for (index_type s = cell_start_[c]; s < cell_start_[c + 1]; ++s) order.push_back(ids_[s]);
+        return order;
+    }
+
+private:
+    // Cells are numbered with x fastest: c = ix + nx * (iy + ny * iz).
+    void setup_grid(std::span<const vec_type> x) {
+        // A margin above the radius keeps every pair within reach despite rounding in the binning.
+        const Scalar margin = Scalar(1) + Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+        vec_type lo = domain_.lo, extent = domain_.hi - domain_.lo;
+        for (int k = 0; k < Dim; ++k) {
+            if (domain_.boundary[k] != Boundary::open) continue;
+            Scalar mn = Scalar(0), mx = Scalar(0);
+            if (!x.empty()) {
+                mn = mx = x[0][k];
+                for (const auto& p : x) mn = std::min(mn, p[k]), mx = std::max(mx, p[k]);
+            }
+            lo[k] = mn;
+            extent[k] = mx - mn;
+        }
+        // Cap the cell count near the particle count: coarser cells stay correct, only slower.
+        const double max_cells = std::max<double>(4096.0, 4.0 * static_cast<double>(x.size()));
+        Scalar cell = radius_ * margin;
+        for (;;) {
+            double total = 1.0;
+            for (int k = 0; k < Dim; ++k) {
+                const double n = domain_.boundary[k] == Boundary::open
+                                     ? std::floor(extent[k] / cell) + 1.0
+                                     : std::max(1.0, std::floor(static_cast<double>(extent[k] / cell)));
+                ncell_[k] = static_cast<int>(std::min(n, 1.0e9));
+                total *= static_cast<double>(ncell_[k]);
+            }
+            if (total <= max_cells) break;
+            cell *= static_cast<Scalar>(std::pow(total / max_cells, 1.0 / Dim) * 1.01);
+        }
+        for (int k = 0; k < Dim; ++k) {
+            origin_[k] = lo[k];
+            cell_size_[k] = domain_.boundary[k] == Boundary::open ? cell : extent[k] / static_cast<Scalar>(ncell_[k]);
+            inv_cell_[k] = Scalar(1) / cell_size_[k];
+        }
+    }
+
+    [[nodiscard]] index_type cell_of(const vec_type& p) const {
+        index_type c = 0, stride = 1;
+        for (int k = 0; k < Dim; ++k) {
+            int ik = static_cast<int>(std::floor((p[k] - origin_[k]) * inv_cell_[k]));
+            ik = std::clamp(ik, 0, ncell_[k] - 1);
+            c += static_cast<index_type>(ik) * stride;
+            stride *= static_cast<index_type>(ncell_[k]);
+        }
+        return c;
+    }
+
+    [[nodiscard]] std::array<int, Dim> coords_of(index_type c) const {
+        std::array<int, Dim> ijk{};
+        for (int k = 0; k < Dim; ++k) {
+            ijk[k] = static_cast<int>(c % static_cast<index_type>(ncell_[k]));
+            c /= static_cast<index_type>(ncell_[k]);
+        }
+        return ijk;
+    }
+
+    // Counting sort by cell; within a cell, ids stay ascending (deterministic order).
+    void bin(std::span<const vec_type> x) {
+        const auto n = static_cast<index_type>(x.size());
+        std::size_t ncells = 1;
+        for (int k = 0; k < Dim; ++k) ncells *= static_cast<std::size_t>(ncell_[k]);
+        cell_start_.assign(ncells + 1, 0);
+        particle_cell_.resize(n);
+        for (index_type i = 0; i < n; ++i) {
+            particle_cell_[i] = cell_of(x[i]);
+            ++cell_start_[particle_cell_[i] + 1];
+        }
+        std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+        ids_.resize(n);
+        slot_of_.resize(n);
+        slot_cell_.resize(n);
+        sorted_x_.resize(n);
+        fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+        for (index_type i = 0; i < n; ++i) {
+            const index_type c = particle_cell_[i];
+            const index_type s = fill_[c]++;
+            ids_[s] = i;
+            slot_of_[i] = s;
+            slot_cell_[s] = c;
+            sorted_x_[s] = x[i];
+        }
+    }
+
+    // Distinct neighbour coordinates of `c` along `axis`, ascending; returns how many (1..3).
+    [[nodiscard]] int axis_neighbours(int axis, int c, std::array<int, 3>& out) const {
+        const int n = ncell_[axis];
+        int count = 0;
+        if (domain_.is_periodic(axis)) {
+            std::array<int, 3> v{(c - 1 + n) % n, c, (c + 1) % n};
+            std::sort(v.begin(), v.end());
+            for (int k = 0; k < 3; ++k)
+                if (count == 0 || v[k] != out[count - 1]) out[count++] = v[k];
+        } else {
+            for (int k = c - 1; k <= c + 1; ++k)
+                if (k >= 0 && k < n) out[count++] = k;
+        }
+        return count;
+    }
+
+    // Calls visit(begin, end) for the slot ranges of all cells in the stencil of cell `c`;
+    // consecutive x cells are merged into one range.
+    template <class Visit>
+    void for_each_stencil_range(index_type c, Visit&& visit) const {
+        const std::array<int, Dim> ijk = coords_of(c);
+        std::array<std::array<int, 3>, Dim> nb{};
+        std::array<int, Dim> count{};
+        for (int k = 0; k < Dim; ++k) count[k] = axis_neighbours(k, ijk[k], nb[k]);
+        // Runs of consecutive x coordinates.
+        std::array<std::array<int, 2>, 3> runs{};
+        int nruns = 0;
+        for (int k = 0; k < count[0]; ++k) {
+            if (nruns > 0 && nb[0][k] == runs[nruns - 1][1] + 1)
+                runs[nruns - 1][1] = nb[0][k];
+            else
+                runs[nruns++] = {nb[0][k], nb[0][k]};
+        }
+        auto visit_row = [&](index_type row_base) {
+            for (int r = 0; r < nruns; ++r)
+                visit(cell_start_[row_base + static_cast<index_type>(runs[r][0])],
+                      cell_start_[row_base + static_cast<index_type>(runs[r][1]) + 1]);
+        };
+        const auto nx = static_cast<index_type>(ncell_[0]);
+        if constexpr (Dim == 1) {
+            visit_row(0);
+        } else if constexpr (Dim == 2) {
+            for (int b = 0; b < count[1]; ++b) visit_row(static_cast<index_type>(nb[1][b]) * nx);
+        } else {
+            const auto ny = static_cast<index_type>(ncell_[1]);
+            for (int a = 0; a < count[2]; ++a)
+                for (int b = 0; b < count[1]; ++b)
+                    visit_row((static_cast<index_type>(nb[2][a]) * ny + static_cast<index_type>(nb[1][b])) * nx);
+        }
+    }
+
+    // Visits slots t >= t_min, t != s, within the radius of slot s.
+    template <bool Periodic, class F>
+    void scan(index_type s, index_type t_min, F& f) const {
+        const vec_type xi = sorted_x_[s];
+        const Scalar r2max = radius_ * radius_;
+        for_each_stencil_range(slot_cell_[s], [&](index_type begin, index_type end) {
+            for (index_type t = std::max(begin, t_min); t < end; ++t) {
+                if (t == s) continue;
+                vec_type d;
+                if constexpr (Periodic)
+                    d = domain_.displacement(xi, sorted_x_[t]);
+                else
+                    d = xi - sorted_x_[t];
+                const Scalar r2 = d.squaredNorm();
+                if (r2 <= r2max) f(static_cast<std::size_t>(ids_[t]), d, r2);
+            }
+        });
+    }
+
+    static std::uint64_t morton_key(const std::array<int, Dim>& ijk) {
+        constexpr int bits = 63 / Dim;
+        std::uint64_t key = 0;
+        for (int b = 0; b < bits; ++b)
+            for (int k = 0; k < Dim; ++k)
+                key |= ((static_cast<std::uint64_t>(ijk[k]) >> b) & 1u) << (b * Dim + k);
+        return key;
+    }
+
+    Domain<Dim, Scalar> domain_;
+    bool periodic_ = false;
+    Scalar radius_ = Scalar(0);
+    vec_type origin_ = vec_type::Zero(), cell_size_ = vec_type::Ones(), inv_cell_ = vec_type::Ones();
+    std::array<int, Dim> ncell_{};
+    std::vector<index_type> cell_start_, ids_, slot_of_, slot_cell_, particle_cell_, fill_;
+    std::vector<vec_type> sorted_x_;
+};
+
+}  // namespace shoal

@@ -1,0 +1,45 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test executable per library folder; ctest sees every Catch2 test case by name.
+function(shoal_add_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit")
+endfunction()
+
+shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp)
+shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
+shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp)
+
+# Every public header compiles on its own: one generated translation unit per header.
+file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+     CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/shoal/*.hpp")
+set(_header_sources "")
+foreach(header IN LISTS _shoal_headers)
+  string(MAKE_C_IDENTIFIER "${header}" _id)
+  set(_tu "${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp")
+  file(CONFIGURE OUTPUT "${_tu}" CONTENT "#include <${header}>\n#include <${header}>  // include guard works\n")
+  list(APPEND _header_sources "${_tu}")
+endforeach()
+add_executable(test_headers_standalone headers/main.cpp ${_header_sources})
+target_link_libraries(test_headers_standalone PRIVATE shoal::shoal shoal_warnings)
+add_test(NAME headers_standalone COMMAND test_headers_standalone)
+set_tests_properties(headers_standalone PROPERTIES LABELS "unit")
+
+# The installed package works with find_package, and add_subdirectory works too.
+add_test(NAME package_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DSHOAL_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_find_package
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+add_test(NAME package_add_subdirectory
+  COMMAND ${CMAKE_COMMAND}
+    -DSHOAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subproject
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_add_subdirectory
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+set_tests_properties(package_find_package package_add_subdirectory PROPERTIES LABELS "package")

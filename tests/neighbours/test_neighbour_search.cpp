@@ -1,0 +1,199 @@
+// The cell list finds exactly the neighbour set of the all-pairs oracle, for many point sets,
+// domains (open, closed, periodic, mixed), radii and both scalar types.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "shoal/core/particles.hpp"
+#include "shoal/neighbours/all_pairs.hpp"
+#include "shoal/neighbours/cell_list.hpp"
+#include "shoal/neighbours/concepts.hpp"
+
+namespace {
+
+constexpr double box = 4.0;
+
+template <int D, class S>
+using Points = std::vector<shoal::Vec<S, D>>;
+
+template <int D, class S>
+Points<D, S> lattice(S spacing, int per_axis) {
+    Points<D, S> x;
+    int total = 1;
+    for (int d = 0; d < D; ++d) total *= per_axis;
+    for (int n = 0; n < total; ++n) {
+        shoal::Vec<S, D> p;
+        int rem = n;
+        for (int d = 0; d < D; ++d, rem /= per_axis) p[d] = static_cast<S>(rem % per_axis) * spacing;
+        x.push_back(p);
+    }
+    return x;
+}
+
+// Named point sets inside [0, box)^D.
+template <int D, class S>
+std::vector<std::pair<std::string, Points<D, S>>> point_sets() {
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> u(0.0, box);
+    std::vector<std::pair<std::string, Points<D, S>>> sets;
+    auto random_set = [&](int n) {
+        Points<D, S> x(n);
+        for (auto& p : x)
+            for (int d = 0; d < D; ++d) p[d] = static_cast<S>(u(rng));
+        return x;
+    };
+    sets.emplace_back("random", random_set(D == 3 ? 500 : 300));
+    {
+        Points<D, S> x;
+        std::normal_distribution<double> g(0.0, 0.05);
+        for (int c = 0; c < 5; ++c) {
+            shoal::Vec<double, D> centre;
+            for (int d = 0; d < D; ++d) centre[d] = 0.3 + (box - 0.6) * std::uniform_real_distribution<double>(0, 1)(rng);
+            for (int k = 0; k < 60; ++k) {
+                shoal::Vec<S, D> p;
+                for (int d = 0; d < D; ++d) p[d] = static_cast<S>(std::clamp(centre[d] + g(rng), 0.0, box * 0.999));
+                x.push_back(p);
+            }
+        }
+        sets.emplace_back("clustered", x);
+    }
+    sets.emplace_back("lattice spacing 0.25 (pairs exactly at the cut-off)", lattice<D, S>(S(0.25), D == 3 ? 10 : 16));
+    sets.emplace_back("lattice spacing 0.1", lattice<D, S>(S(0.1), D == 3 ? 12 : 40));
+    sets.emplace_back("on naive cell faces (spacing 1)", lattice<D, S>(S(1), 4));
+    sets.emplace_back("on cell faces of a 3-cell grid", lattice<D, S>(S(4.0 / 3.0), 3));
+    {
+        Points<D, S> x = random_set(40), copies;
+        for (const auto& p : x) copies.insert(copies.end(), 3, p);
+        sets.emplace_back("coincident triples", copies);
+    }
+    sets.emplace_back("one particle", random_set(1));
+    sets.emplace_back("no particles", Points<D, S>{});
+    return sets;
+}
+
+template <int D, class S>
+std::vector<std::pair<std::string, shoal::Domain<D, S>>> domains() {
+    using shoal::Boundary;
+    using Dom = shoal::Domain<D, S>;
+    const auto lo = shoal::Vec<S, D>::Zero().eval();
+    const auto hi = shoal::Vec<S, D>::Constant(S(box)).eval();
+    std::vector<std::pair<std::string, Dom>> out;
+    out.emplace_back("open", Dom{});
+    out.emplace_back("closed", Dom{lo, hi, Dom::all(Boundary::closed)});
+    out.emplace_back("periodic", Dom{lo, hi, Dom::all(Boundary::periodic)});
+    Dom mixed{lo, hi, Dom::all(Boundary::open)};
+    mixed.boundary[0] = Boundary::periodic;
+    if constexpr (D > 1) mixed.boundary[1] = Boundary::closed;
+    out.emplace_back("mixed", mixed);
+    return out;
+}
+
+template <class S>
+using Neighbour = std::tuple<std::size_t, std::vector<S>, S>;
+
+template <int D, class S, class Search>
+std::vector<std::vector<Neighbour<S>>> neighbour_lists(const Search& search) {
+    std::vector<std::vector<Neighbour<S>>> lists(search.size());
+    for (std::size_t i = 0; i < search.size(); ++i) {
+        search.for_each_neighbour(i, [&](std::size_t j, const shoal::Vec<S, D>& d, S r2) {
+            lists[i].emplace_back(j, std::vector<S>(d.data(), d.data() + D), r2);
+        });
+        std::sort(lists[i].begin(), lists[i].end());
+    }
+    return lists;
+}
+
+template <int D, class S, class Search>
+std::vector<std::pair<std::size_t, std::size_t>> pair_list(const Search& search) {
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    search.for_each_pair([&](std::size_t i, std::size_t j, const shoal::Vec<S, D>&, S) {
+        pairs.emplace_back(std::min(i, j), std::max(i, j));
+    });
+    std::sort(pairs.begin(), pairs.end());
+    return pairs;
+}
+
+template <int D, class S>
+void compare_with_oracle() {
+    STATIC_REQUIRE(shoal::NeighbourSearch<shoal::CellList<D, S>>);
+    STATIC_REQUIRE(shoal::NeighbourSearch<shoal::AllPairs<D, S>>);
+    for (const auto& [domain_name, domain] : domains<D, S>()) {
+        for (const auto& [set_name, x] : point_sets<D, S>()) {
+            for (const S radius : {S(0.5), S(1.0), S(1.9), S(2.0)}) {
+                INFO("dim " << D << ", domain " << domain_name << ", points " << set_name << ", radius " << radius);
+                shoal::AllPairs<D, S> oracle(domain);
+                shoal::CellList<D, S> cells(domain);
+                oracle.build(x, radius);
+                cells.build(x, radius);
+                const auto expected = neighbour_lists<D, S>(oracle);
+                const auto found = neighbour_lists<D, S>(cells);
+                REQUIRE(found.size() == expected.size());
+                for (std::size_t i = 0; i < found.size(); ++i) {
+                    INFO("particle " << i);
+                    REQUIRE(found[i] == expected[i]);
+                }
+                const auto pairs = pair_list<D, S>(cells);
+                CHECK(pairs == pair_list<D, S>(oracle));
+                CHECK(std::adjacent_find(pairs.begin(), pairs.end()) == pairs.end());
+                std::size_t ordered = 0;
+                for (const auto& l : found) ordered += l.size();
+                CHECK(ordered == 2 * pairs.size());
+            }
+        }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("cell list matches all-pairs in 1D", "[neighbours]") { compare_with_oracle<1, double>(); }
+TEST_CASE("cell list matches all-pairs in 2D", "[neighbours]") { compare_with_oracle<2, double>(); }
+TEST_CASE("cell list matches all-pairs in 3D", "[neighbours]") { compare_with_oracle<3, double>(); }
+TEST_CASE("cell list matches all-pairs in 2D, float", "[neighbours]") { compare_with_oracle<2, float>(); }
+TEST_CASE("cell list matches all-pairs in 3D, float", "[neighbours]") { compare_with_oracle<3, float>(); }
+
+TEST_CASE("update after motion and reordering along the space-filling curve keep the neighbour sets", "[neighbours]") {
+    using P = shoal::ParticlesFor<3, double>;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.0, box);
+    P particles(800);
+    auto x = particles[shoal::field::position];
+    auto id = particles[shoal::field::mass];  // carries each particle's original index through the permutation
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        x[i] = {u(rng), u(rng), u(rng)};
+        id[i] = static_cast<double>(i);
+    }
+    shoal::CellList<3> cells;
+    cells.build(particles[shoal::field::position], 0.6);
+    const auto before = neighbour_lists<3, double>(cells);
+
+    const std::vector<std::size_t> order = cells.space_filling_order();
+    REQUIRE(order.size() == particles.size());
+    particles.permute(order);
+    cells.update(particles[shoal::field::position]);
+    // Neighbour sets are the same, up to relabelling by the permutation.
+    for (std::size_t k = 0; k < particles.size(); ++k) {
+        std::set<std::size_t> now;
+        cells.for_each_neighbour(k, [&](std::size_t j, const auto&, double) { now.insert(static_cast<std::size_t>(id[j])); });
+        std::set<std::size_t> was;
+        for (const auto& n : before[order[k]]) was.insert(std::get<0>(n));
+        REQUIRE(now == was);
+    }
+    // Spatial locality: consecutive particles along the curve are close on average.
+    double gap = 0.0;
+    for (std::size_t k = 1; k < particles.size(); ++k) gap += (x[k] - x[k - 1]).norm();
+    CHECK(gap / (particles.size() - 1) < 0.5 * box);
+
+    // Move every particle and update; the result equals a fresh build.
+    std::normal_distribution<double> jitter(0.0, 0.05);
+    for (auto& p : x)
+        for (int d = 0; d < 3; ++d) p[d] += jitter(rng);
+    cells.update(particles[shoal::field::position]);
+    shoal::CellList<3> fresh;
+    fresh.build(particles[shoal::field::position], 0.6);
+    CHECK(neighbour_lists<3, double>(cells) == neighbour_lists<3, double>(fresh));
+}
