@@ -5,6 +5,7 @@
 //   summation_density [--kernel cubic|wendland-c2|wendland-c4|quintic] [--dx M] [--h-over-dx R]
 //                     [--width M] [--height M] [--jitter FRACTION] [--threads N]
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -99,16 +100,18 @@ int run(const Options& o) {
 
     // Interior particles (a full support away from the column's edges) should have rho close to rho0.
     const double margin = shoal::support_radius<Kernel>(h);
-    double max_err = 0.0;
+    double max_err = 0.0, sum_sq = 0.0;
     std::size_t interior = 0;
     const auto xs = particles[shoal::field::position];
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (xs[i][0] < margin || xs[i][0] > o.width - margin || xs[i][1] < margin || xs[i][1] > o.height - margin) continue;
-        max_err = std::max(max_err, std::abs(rho[i] / rho0 - 1.0));
+        const double err = rho[i] / rho0 - 1.0;
+        max_err = std::max(max_err, std::abs(err));
+        sum_sq += err * err;
         ++interior;
     }
-    std::printf("kernel=%s particles=%zu interior=%zu max_interior_density_error=%.4e\n", o.kernel.c_str(), particles.size(),
-                interior, max_err);
+    std::printf("kernel=%s particles=%zu interior=%zu max_interior_density_error=%.4e rms_interior_density_error=%.4e\n",
+                o.kernel.c_str(), particles.size(), interior, max_err, interior ? std::sqrt(sum_sq / interior) : 0.0);
     std::fprintf(stderr, "summary: particles=%zu threads=%d wall_s=%.4f particles_per_s=%.4g\n", particles.size(),
                  shoal::max_threads(), seconds, static_cast<double>(particles.size()) / seconds);
     return 0;

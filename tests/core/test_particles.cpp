@@ -27,6 +27,8 @@ TEST_CASE("a scene without rheology carries no rheology arrays", "[core]") {
     STATIC_REQUIRE(std::is_same_v<shoal::field_union_t<shoal::FieldList<Viscosity, Viscosity>, shoal::FieldList<Viscosity>>,
                                   shoal::FieldList<Viscosity>>);
     STATIC_REQUIRE(sizeof(Plain) < sizeof(WithRheology));
+    STATIC_REQUIRE(Viscosity::name == "viscosity");
+    STATIC_REQUIRE(StrainRate::name == "strain_rate");
 }
 
 TEMPLATE_TEST_CASE("SoA storage resizes, zero-initialises and permutes every field", "[core]", float, double) {
