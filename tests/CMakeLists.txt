@@ -11,6 +11,8 @@ endfunction()
 shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp)
 shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp)
+shoal_add_test_suite(test_scenes scenes/test_lattice.cpp)
+shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp)
 
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"

@@ -41,6 +41,13 @@ SHOAL_DEFINE_FIELD(Density, density, "density", Scalar);
 SHOAL_DEFINE_FIELD(Pressure, pressure, "pressure", Scalar);
 SHOAL_DEFINE_FIELD(Kind, kind, "kind", ParticleKind);
 SHOAL_DEFINE_FIELD(Phase, phase, "phase", std::uint8_t);
+// Fields that solvers add (each solver lists the ones it needs).
+SHOAL_DEFINE_FIELD(PositionOld, position_old, "position_old", Vec<Scalar, Dim>);
+SHOAL_DEFINE_FIELD(VelocityOld, velocity_old, "velocity_old", Vec<Scalar, Dim>);
+SHOAL_DEFINE_FIELD(DensityOld, density_old, "density_old", Scalar);
+SHOAL_DEFINE_FIELD(Acceleration, acceleration, "acceleration", Vec<Scalar, Dim>);
+SHOAL_DEFINE_FIELD(DensityRate, density_rate, "density_rate", Scalar);
+SHOAL_DEFINE_FIELD(FreeSurface, free_surface, "free_surface", std::uint8_t);
 
 }  // namespace field
 

@@ -1,0 +1,208 @@
+#pragma once
+/// \file
+/// \brief What the ISPH and WCSPH solvers share: parameters, the neighbourhood (kernel + search
+/// + smoothing length), summation density, the wall treatment and particle motion helpers.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/parallel.hpp"
+#include "shoal/core/vec.hpp"
+#include "shoal/kernels/concepts.hpp"
+#include "shoal/neighbours/concepts.hpp"
+
+namespace shoal {
+
+/// \brief How walls act on the fluid's velocity in viscous terms.
+enum class WallSlip : unsigned char {
+    no_slip,    ///< ghost velocity 2 u_wall - (Shepard mean of fluid velocity) (Adami et al. 2012)
+    free_slip,  ///< walls take no part in viscous terms
+};
+
+/// \brief Physical and discretisation parameters common to every solver (SI units).
+template <int Dim, class Scalar = double>
+struct SphParameters {
+    Scalar dx = Scalar(0.01);        ///< initial particle spacing, m
+    Scalar h_over_dx = Scalar(1.3);  ///< smoothing length / spacing
+    Scalar rho0 = Scalar(1000);      ///< reference density of the fluid, kg/m^3
+    Vec<Scalar, Dim> gravity = default_gravity();  ///< m/s^2
+    WallSlip wall_slip = WallSlip::no_slip;
+    Scalar eta_sq_factor = Scalar(0.01);  ///< eta^2 = factor h^2 regularises 1/r^2 terms
+
+    static Vec<Scalar, Dim> default_gravity() {
+        Vec<Scalar, Dim> g = Vec<Scalar, Dim>::Zero();
+        g[Dim - 1] = Scalar(-9.81);
+        return g;
+    }
+    [[nodiscard]] Scalar h() const { return h_over_dx * dx; }
+    void validate() const {
+        require_positive("dx", dx);
+        require_in_range("h_over_dx", h_over_dx, Scalar(1.0), Scalar(2.5));
+        require_positive("rho0", rho0);
+        if (!gravity.allFinite()) throw_invalid("gravity", gravity.norm(), "finite components");
+        require_positive("eta_sq_factor", eta_sq_factor);
+    }
+};
+
+/// \brief A particle state: storage plus the simulated time and step count.
+template <class ParticlesT>
+struct State {
+    ParticlesT particles;
+    double time = 0.0;
+    std::size_t step = 0;
+};
+
+/// \brief Kernel, neighbour search and smoothing length, with the loops every solver needs.
+template <int Dim, class Scalar, Kernel KernelT, NeighbourSearch NeighboursT>
+class Neighbourhood {
+    static_assert(KernelT::dim == Dim && NeighboursT::dim == Dim, "shoal: kernel, search and solver dimensions differ");
+
+public:
+    using vec_type = Vec<Scalar, Dim>;
+
+    Neighbourhood(Scalar h, Domain<Dim, Scalar> domain) : h_(h), search_(domain) {}
+
+    [[nodiscard]] Scalar h() const { return h_; }
+    [[nodiscard]] const KernelT& kernel() const { return kernel_; }
+    [[nodiscard]] const NeighboursT& search() const { return search_; }
+    [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return search_.domain(); }
+
+    void update(std::span<const vec_type> x) {
+        if (!built_) {
+            search_.build(x, support_radius<KernelT>(h_));
+            built_ = true;
+        } else {
+            search_.update(x);
+        }
+    }
+
+    /// \brief Calls `f(i)` for i in [0, n) in an OpenMP loop (static schedule: deterministic).
+    template <class F>
+    static void parallel_for(std::size_t n, F&& f) {
+        const auto count = static_cast<std::ptrdiff_t>(n);
+        SHOAL_OMP(parallel for schedule(static))
+        for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
+    }
+
+    /// \brief Visits neighbours j of i with `f(j, rij, r, gradW_ij)`.
+    template <class F>
+    void for_each_neighbour(std::size_t i, F&& f) const {
+        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
+            const Scalar r = std::sqrt(r2);
+            f(j, rij, r, kernel_.gradW(rij, r, h_));
+        });
+    }
+
+    /// \brief Summation density \f$ \rho_i = \sum_j m_j W_{ij} \f$ (self term included), fluid and walls.
+    void summation_density(std::span<const Scalar> mass, std::span<Scalar> rho) const {
+        const Scalar w0 = kernel_.W(Scalar(0), h_);
+        parallel_for(rho.size(), [&](std::size_t i) {
+            Scalar sum = mass[i] * w0;
+            search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
+                sum += mass[j] * kernel_.W(std::sqrt(r2), h_);
+            });
+            rho[i] = sum;
+        });
+    }
+
+    /// \brief Divergence of position \f$ \nabla\cdot r_i = -\sum_j (m_j/\rho_j)\, r_{ij}\cdot\nabla_i W_{ij} \f$.
+    void position_divergence(std::span<const Scalar> mass, std::span<const Scalar> rho, std::span<Scalar> out) const {
+        parallel_for(out.size(), [&](std::size_t i) {
+            Scalar sum = 0;
+            for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
+                sum -= mass[j] / rho[j] * rij.dot(g);
+            });
+            out[i] = sum;
+        });
+    }
+
+private:
+    Scalar h_;
+    KernelT kernel_{};
+    NeighboursT search_;
+    bool built_ = false;
+};
+
+/// \brief Wall particles seen from the fluid (Adami, Hu & Adams 2012, J. Comput. Phys. 231):
+/// Shepard means over fluid neighbours give each wall particle a ghost velocity
+/// \f$ 2 u_w - \sum_f v_f W_{wf} / \sum_f W_{wf} \f$ for no-slip, and the pressure condition
+/// \f$ p_w = (\sum_f p_f W_{wf} + (g - a_w)\cdot\sum_f \rho_f r_{wf} W_{wf}) / \sum_f W_{wf} \f$.
+template <int Dim, class Scalar>
+struct WallState {
+    using vec_type = Vec<Scalar, Dim>;
+    std::vector<Scalar> weight_sum;      ///< sum_f W_wf (0: no fluid near)
+    std::vector<vec_type> ghost_velocity;
+    std::vector<Scalar> hydrostatic;     ///< (g - a_w) . sum_f rho_f r_wf W_wf / sum_f W_wf, Pa
+    std::vector<vec_type> acceleration;  ///< a_w of each particle (moving boundaries)
+
+    void resize(std::size_t n) {
+        weight_sum.assign(n, Scalar(0));
+        ghost_velocity.assign(n, vec_type::Zero());
+        hydrostatic.assign(n, Scalar(0));
+        acceleration.resize(n, vec_type::Zero());
+    }
+};
+
+namespace detail {
+
+template <class P>
+bool is_fluid(const P& particles, std::size_t i) {
+    return particles[field::kind][i] == ParticleKind::fluid;
+}
+
+/// \brief Refuses scenes the solvers cannot run: empty, no fluid, non-positive masses.
+template <class P>
+void check_scene(const P& particles) {
+    if (particles.empty()) throw invalid_argument("shoal: the scene has no particles; valid: at least one fluid particle");
+    const auto m = particles[field::mass];
+    std::size_t fluid = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (!(std::isfinite(m[i]) && m[i] > 0)) throw_invalid("mass[" + std::to_string(i) + "]", m[i], "finite and > 0");
+        fluid += is_fluid(particles, i);
+    }
+    if (fluid == 0) throw invalid_argument("shoal: the scene has no fluid particles; valid: at least one");
+}
+
+}  // namespace detail
+
+/// \brief Computes the Shepard means over fluid neighbours of every wall particle;
+/// `rho_fluid` is the density used for fluid particles in the hydrostatic term.
+template <class Hood, class P, int Dim, class Scalar>
+void update_wall_state(const Hood& hood, const P& particles, const SphParameters<Dim, Scalar>& params,
+                       std::span<const Scalar> rho_fluid, WallState<Dim, Scalar>& walls) {
+    const auto kind = particles[field::kind];
+    const auto v = particles[field::velocity];
+    walls.resize(particles.size());
+    const auto n = particles.size();
+    Hood::parallel_for(n, [&](std::size_t w) {
+        if (kind[w] != ParticleKind::wall) return;
+        Scalar wsum = 0;
+        Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero(), hsum = Vec<Scalar, Dim>::Zero();
+        hood.search().for_each_neighbour(w, [&](std::size_t f, const Vec<Scalar, Dim>& rwf, Scalar r2) {
+            if (kind[f] != ParticleKind::fluid) return;
+            const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+            wsum += W;
+            vsum += W * v[f];
+            hsum += rho_fluid[f] * W * rwf;
+        });
+        walls.weight_sum[w] = wsum;
+        if (wsum > Scalar(0)) {
+            walls.ghost_velocity[w] = Scalar(2) * v[w] - vsum / wsum;
+            walls.hydrostatic[w] = (params.gravity - walls.acceleration[w]).dot(hsum) / wsum;
+        } else {
+            walls.ghost_velocity[w] = v[w];
+            walls.hydrostatic[w] = Scalar(0);
+        }
+    });
+}
+
+}  // namespace shoal

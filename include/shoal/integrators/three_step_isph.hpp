@@ -1,0 +1,387 @@
+#pragma once
+/// \file
+/// \brief The paper's three-step incompressible SPH (eqs. 4-9), composed from policies.
+///
+/// EXPERIMENTAL (v0.1): the step below runs, and its free-surface flagging, PPE assembly and
+/// moving walls are tested, but the scheme is not yet validated: a still tank does not settle
+/// (velocity noise about 0.1 m/s near the free surface with every source and solver variant
+/// tried; see docs/isph_status.md). Do not use its results yet.
+///
+/// Per step of size dt (Shao & Lo 2003, Adv. Water Resour. 26; the seed paper's eqs. 4-9):
+/// 1. \f$ V^* = V + g\,\Delta t \f$;
+/// 2. \f$ V^{**} = V^* + \Delta t\,(1/\rho)\nabla\cdot\tau \f$ (viscous policy);
+/// 3. move with V** (\f$ r^* = r + \Delta t V^{**} \f$), summation density rho*, flag the free
+///    surface (P = 0 there), solve \f$ \nabla\cdot(\nabla P/\rho^*) = s_i \f$ (source policy) with the
+///    Laplacian \f$ \sum_j \frac{8 m_j}{(\rho_i+\rho_j)^2}\frac{(P_i - P_j)\, r_{ij}\cdot\nabla_i W_{ij}}{r_{ij}^2+\eta^2} \f$,
+///    then \f$ V = V^{**} - \Delta t \sum_j m_j (P_i/\rho_i^{*2} + P_j/\rho_j^2)\nabla_i W_{ij} \f$;
+/// 4. \f$ r(t+\Delta t) = r(t) + \tfrac{\Delta t}{2}(V(t+\Delta t) + V(t)) \f$.
+///
+/// Walls are particles in enough layers to fill the kernel support; they enter every sum like
+/// fluid, with reference density rho0, and their pressure is an unknown of the same linear
+/// system, tied to the fluid by the pressure condition of Adami et al. (2012) (see WallState).
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "shoal/boundary/free_surface.hpp"
+#include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/particles.hpp"
+#include "shoal/integrators/shifting.hpp"
+#include "shoal/integrators/sph_common.hpp"
+#include "shoal/integrators/time_step.hpp"
+#include "shoal/kernels/cubic_spline.hpp"
+#include "shoal/neighbours/cell_list.hpp"
+#include "shoal/operators/viscosity.hpp"
+#include "shoal/pressure/concepts.hpp"
+#include "shoal/pressure/eigen_solver.hpp"
+#include "shoal/pressure/source.hpp"
+#include "shoal/rheology/newtonian.hpp"
+
+namespace shoal {
+
+/// \brief Three-step ISPH solver.
+/// \tparam Dim, Scalar     dimension and floating-point type
+/// \tparam KernelT         kernel template (CubicSpline: the paper's)
+/// \tparam SearchT         neighbour-search template (CellList)
+/// \tparam Rheology        viscosity law (Newtonian)
+/// \tparam PressureSolver  EigenBiCGSTAB<> (assembled) or JacobiRelaxation (explicit)
+/// \tparam Viscous         StressDivergence (the paper's eq. 5) or MorrisViscosity
+/// \tparam Source          DensityInvariantSource (the paper's) or DivergenceFreeSource
+/// \tparam FreeSurface     DensityRatioSurface, PositionDivergenceSurface or NoFreeSurface
+/// \tparam Shifting        NoShifting (the paper's) or FickianShifting
+template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
+          template <int, class> class SearchT = CellList, class Rheology = Newtonian,
+          class PressureSolver = EigenBiCGSTAB<>, class Viscous = StressDivergence,
+          class Source = DensityInvariantSource, class FreeSurface = DensityRatioSurface,
+          class Shifting = NoShifting>
+class ThreeStepISPH {
+public:
+    using kernel_type = KernelT<Dim, Scalar>;
+    using search_type = SearchT<Dim, Scalar>;
+    using vec_type = Vec<Scalar, Dim>;
+    using fields = FieldList<field::PositionOld, field::VelocityOld, field::FreeSurface>;
+    using particles_type = ParticlesFor<Dim, Scalar, fields>;
+    using state_type = State<particles_type>;
+    using vector_x = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
+    static constexpr int dim = Dim;
+    static constexpr const char* name = "isph";
+
+    struct Options {
+        SphParameters<Dim, Scalar> sph{};
+        Rheology rheology{};
+        PressureSolver pressure{};
+        Viscous viscous{};
+        Source source{};
+        FreeSurface free_surface{};
+        Shifting shifting{};
+        double cfl = 0.2;  ///< C in dt <= C h / |V|max
+        void validate() const {
+            sph.validate();
+            rheology.validate();
+            pressure.validate();
+            free_surface.validate();
+            shifting.validate();
+            require_in_range("cfl", cfl, 1e-6, 1.0);
+        }
+    };
+
+    explicit ThreeStepISPH(Options options, Domain<Dim, Scalar> domain = {},
+                           std::vector<MovingBoundary<Dim, Scalar>> moving = {})
+        : options_((options.validate(), options)), hood_(options_.sph.h(), domain), moving_(std::move(moving)) {}
+
+    [[nodiscard]] const Options& options() const { return options_; }
+    [[nodiscard]] const SolveReport& last_solve() const { return last_solve_; }
+    [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
+
+    /// \brief Stability limits: CFL (C h/|V|max), viscous (0.125 h^2 rho0/mu_max), body force (0.25 sqrt(h/|g|)).
+    [[nodiscard]] TimeStepLimits limits(const state_type& state) const {
+        const auto& p = state.particles;
+        const Scalar h = options_.sph.h();
+        double vmax = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (detail::is_fluid(p, i)) vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
+        for (const auto& body : moving_) vmax = std::max(vmax, static_cast<double>(body.velocity(state.time).norm()));
+        TimeStepLimits l;
+        if (vmax > 0) l.cfl = options_.cfl * h / vmax;
+        const double mu = options_.rheology.max_viscosity();
+        if (mu > 0) l.viscous = 0.125 * h * h * options_.sph.rho0 / mu;
+        const double g = options_.sph.gravity.norm();
+        if (g > 0) l.body_force = 0.25 * std::sqrt(h / g);
+        return l;
+    }
+
+    /// \brief Advances `state` by dt (one three-step ISPH step).
+    void step(state_type& state, double dt_in) {
+        auto& p = state.particles;
+        if (!initialised_) initialise(state);
+        const auto S_dt = static_cast<Scalar>(dt_in);
+        const Scalar rho0 = options_.sph.rho0;
+        const std::size_t n = p.size();
+        auto x = p[field::position];
+        auto v = p[field::velocity];
+        auto rho = p[field::density];
+        auto P = p[field::pressure];
+        const auto m = p[field::mass];
+        auto x_old = p[field::position_old];
+        auto v_old = p[field::velocity_old];
+        resize_scratch(n);
+        classify(p);
+        for (std::size_t i = 0; i < n; ++i) {
+            x_old[i] = x[i];
+            v_old[i] = v[i];
+        }
+
+        // Step 1: V* = V + g dt (fluid).
+        hood_.update(x);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) v[i] += S_dt * options_.sph.gravity;
+
+        // Step 2: V** = V* + dt (1/rho) div tau, walls giving ghost velocities (no-slip).
+        set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
+        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
+        update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        viscous_step(p, S_dt);
+
+        // Step 3: move with V**, rho* by summation, free surface, PPE, pressure correction.
+        set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/1);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
+        move_boundaries(x, x_old, state.time, dt_in);
+        hood_.update(x);
+        hood_.summation_density(m, rho);
+        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
+        flag_free_surface(p);
+        update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        solve_pressure(p, S_dt);
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
+            vec_type grad = vec_type::Zero();
+            const Scalar pi = P[i] / (rho_force_[i] * rho_force_[i]);
+            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                grad += m[j] * (pi + P[j] / (rho_force_[j] * rho_force_[j])) * g;
+            });
+            accel_[i] = grad;
+        });
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) v[i] -= S_dt * accel_[i];
+
+        // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)).
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * S_dt * (v[i] + v_old[i])));
+        if constexpr (Shifting::enabled) shift_particles(p, S_dt);
+        set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/2);
+        state.time += dt_in;
+        ++state.step;
+    }
+
+    /// \brief Computes the summation density and classifies particles; called by the first step.
+    void initialise(state_type& state) {
+        auto& p = state.particles;
+        detail::check_scene(p);
+        hood_.domain().check_positions(p[field::position]);
+        resize_scratch(p.size());
+        hood_.update(p[field::position]);
+        hood_.summation_density(p[field::mass], p[field::density]);
+        initialised_ = true;
+    }
+
+private:
+    void resize_scratch(std::size_t n) {
+        if (is_fluid_.size() == n && rho_force_.size() == n) return;
+        is_fluid_.assign(n, 0);
+        rho_force_.assign(n, Scalar(0));
+        accel_.assign(n, vec_type::Zero());
+        viscous_velocity_.assign(n, vec_type::Zero());
+        divergence_.assign(n, Scalar(0));
+        unknown_of_.assign(n, -1);
+        wall_released_.assign(n, 0);
+        walls_.resize(n);
+    }
+
+    void classify(const particles_type& p) {
+        const auto kind = p[field::kind];
+        for (std::size_t i = 0; i < p.size(); ++i) is_fluid_[i] = kind[i] == ParticleKind::fluid;
+    }
+
+    // Stage 0: walls at u(t) for the viscous step; 1: u(t + dt/2) while moving; 2: u(t + dt) at the end.
+    void set_moving_boundary_kinematics(double t, double dt, std::span<vec_type> v, int stage) {
+        for (const auto& body : moving_) {
+            const double when = stage == 0 ? t : stage == 1 ? t + 0.5 * dt : t + dt;
+            const vec_type u = body.velocity(when);
+            const vec_type a = body.acceleration(when, dt);
+            for (std::size_t i : body.particles) {
+                v[i] = u;
+                walls_.acceleration[i] = a;
+            }
+        }
+    }
+
+    void move_boundaries(std::span<vec_type> x, std::span<const vec_type> x_old, double t, double dt) {
+        for (const auto& body : moving_) {
+            const vec_type u = body.velocity(t + 0.5 * dt);
+            for (std::size_t i : body.particles) x[i] = hood_.domain().wrap(vec_type(x_old[i] + static_cast<Scalar>(dt) * u));
+        }
+    }
+
+    void viscous_step(particles_type& p, Scalar dt) {
+        const std::size_t n = p.size();
+        auto v = p[field::velocity];
+        const bool no_slip = options_.sph.wall_slip == WallSlip::no_slip;
+        for (std::size_t i = 0; i < n; ++i) {
+            viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
+            accel_[i] = vec_type::Zero();
+        }
+        const auto& rheology = options_.rheology;
+        auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
+        auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
+        options_.viscous.add(hood_, std::span<const Scalar>(p[field::mass]), std::span<const vec_type>(viscous_velocity_),
+                             std::span<const Scalar>(rho_force_), std::span<const unsigned char>(is_fluid_), mu_of,
+                             takes_part, options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h(),
+                             std::span<vec_type>(accel_), tensor_scratch_);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) v[i] += dt * accel_[i];
+    }
+
+    void flag_free_surface(particles_type& p) {
+        auto surface = p[field::free_surface];
+        const auto rho = p[field::density];
+        const Scalar rho0 = options_.sph.rho0;
+        if constexpr (FreeSurface::needs_position_divergence)
+            hood_.position_divergence(p[field::mass], std::span<const Scalar>(rho_force_), std::span<Scalar>(divergence_));
+        for (std::size_t i = 0; i < p.size(); ++i)
+            surface[i] = is_fluid_[i] && options_.free_surface.template is_surface<Dim>(rho[i] / rho0, divergence_[i]);
+    }
+
+    void solve_pressure(particles_type& p, Scalar dt) {
+        const std::size_t n = p.size();
+        const auto m = p[field::mass];
+        const auto v = p[field::velocity];
+        const auto surface = p[field::free_surface];
+        auto P = p[field::pressure];
+        const Scalar rho0 = options_.sph.rho0;
+        const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
+
+        if constexpr (Source::needs_velocity_divergence) {
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                if (!is_fluid_[i]) return;
+                Scalar div = 0;
+                hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                    div -= m[j] * (v[i] - v[j]).dot(g);
+                });
+                divergence_[i] = div / rho_force_[i];
+            });
+        }
+        // Unknowns: fluid off the free surface, and walls with fluid in reach. A wall cannot pull
+        // on the fluid: a wall whose pressure comes out negative (above the free surface, where
+        // the extrapolation P_f - rho g dy goes below the ambient 0) is set to P = 0 and the
+        // system solved again (an active set; two rounds suffice in practice).
+        for (std::size_t i = 0; i < n; ++i) wall_released_[i] = 0;
+        const auto kernel = hood_.kernel();
+        const Scalar h = hood_.h();
+        vector_x b, x;
+        for (int round = 0;; ++round) {
+            particle_of_.clear();
+            for (std::size_t i = 0; i < n; ++i) {
+                const bool unknown = is_fluid_[i] ? !surface[i] : (walls_.weight_sum[i] > Scalar(0) && !wall_released_[i]);
+                unknown_of_[i] = unknown ? static_cast<std::ptrdiff_t>(particle_of_.size()) : -1;
+                if (unknown) particle_of_.push_back(i);
+            }
+            const std::size_t nu = particle_of_.size();
+            b.resize(static_cast<Eigen::Index>(nu));
+            x.resize(static_cast<Eigen::Index>(nu));
+            for (std::size_t k = 0; k < nu; ++k) {
+                const std::size_t i = particle_of_[k];
+                b[static_cast<Eigen::Index>(k)] =
+                    is_fluid_[i] ? -options_.source(rho_force_[i], rho0, divergence_[i], dt) : walls_.hydrostatic[i];
+                x[static_cast<Eigen::Index>(k)] = P[i];
+            }
+            // Row k: fluid -> -(PPE Laplacian); wall -> P_w - sum_f (W_wf / sum W) P_f.
+            auto row = [&](std::size_t k, auto&& emit) {
+                const std::size_t i = particle_of_[k];
+                if (is_fluid_[i]) {
+                    Scalar diag = 0;
+                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
+                        const Scalar rs = rho_force_[i] + rho_force_[j];
+                        const Scalar a = -Scalar(8) * m[j] / (rs * rs) * rij.dot(g) / (r * r + eta_sq);  // > 0
+                        diag += a;
+                        if (unknown_of_[j] >= 0) emit(static_cast<std::size_t>(unknown_of_[j]), -a);
+                    });
+                    emit(k, diag);
+                } else {
+                    emit(k, Scalar(1));
+                    const Scalar inv = Scalar(1) / walls_.weight_sum[i];
+                    hood_.search().for_each_neighbour(i, [&](std::size_t f, const vec_type&, Scalar r2) {
+                        if (is_fluid_[f] && unknown_of_[f] >= 0)
+                            emit(static_cast<std::size_t>(unknown_of_[f]), -kernel.W(std::sqrt(r2), h) * inv);
+                    });
+                }
+            };
+            const int previous_iterations = round == 0 ? 0 : last_solve_.iterations;
+            last_solve_ = options_.pressure.template solve<Scalar>(nu, row, b, x);
+            last_solve_.iterations += previous_iterations;
+            if (!last_solve_.converged)
+                throw numerical_failure("shoal: the pressure Poisson equation did not converge: " +
+                                        std::to_string(last_solve_.iterations) + " iterations, relative residual " +
+                                        detail::to_text(last_solve_.residual) + " (" + std::to_string(nu) + " unknowns)");
+            bool released = false;
+            for (std::size_t k = 0; k < nu; ++k) {
+                const std::size_t i = particle_of_[k];
+                if (!is_fluid_[i] && x[static_cast<Eigen::Index>(k)] < Scalar(0)) {
+                    wall_released_[i] = 1;
+                    released = true;
+                }
+            }
+            if (!released || round == 3) break;
+            for (std::size_t k = 0; k < nu; ++k) P[particle_of_[k]] = x[static_cast<Eigen::Index>(k)];
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            P[i] = unknown_of_[i] >= 0 ? x[static_cast<Eigen::Index>(unknown_of_[i])] : Scalar(0);
+    }
+
+    void shift_particles(particles_type& p, Scalar dt) {
+        auto x = p[field::position];
+        const auto v = p[field::velocity_old];
+        const auto m = p[field::mass];
+        const auto surface = p[field::free_surface];
+        const Scalar h = hood_.h(), dx = options_.sph.dx;
+        const Scalar w_dx = hood_.kernel().W(dx, h);
+        const auto R = static_cast<Scalar>(options_.shifting.tensile);
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
+            vec_type grad_c = vec_type::Zero();
+            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r, const vec_type& g) {
+                const Scalar ratio = hood_.kernel().W(r, h) / w_dx;
+                grad_c += m[j] / rho_force_[j] * (Scalar(1) + R * ratio * ratio * ratio * ratio) * g;
+            });
+            accel_[i] = options_.shifting.shift(grad_c, h, v[i].norm(), dt, dx, surface[i] != 0);
+        });
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x[i] + accel_[i]));
+    }
+
+    Options options_;
+    Neighbourhood_t hood_;
+    std::vector<MovingBoundary<Dim, Scalar>> moving_;
+    WallState<Dim, Scalar> walls_;
+    SolveReport last_solve_;
+    bool initialised_ = false;
+    std::vector<unsigned char> is_fluid_;
+    std::vector<Scalar> rho_force_, divergence_;
+    std::vector<vec_type> accel_, viscous_velocity_;
+    std::vector<Mat<Scalar, Dim>> tensor_scratch_;
+    std::vector<std::ptrdiff_t> unknown_of_;
+    std::vector<unsigned char> wall_released_;
+    std::vector<std::size_t> particle_of_;
+};
+
+}  // namespace shoal

@@ -1,0 +1,88 @@
+#pragma once
+/// \file
+/// \brief Viscous-operator policies: the paper's stress divergence and Morris's Laplacian.
+///
+/// Both add \f$ (1/\rho)\nabla\cdot\tau \f$ to an acceleration array. Inputs: the velocity that
+/// enters the viscous sums (fluid velocity; ghost velocity on no-slip walls), the density used
+/// in force terms, and `mu_of(i, gamma_dot)`, the effective viscosity of particle i (a constant
+/// for a Newtonian fluid, so a Newtonian scene stores no viscosity array). Particles for which
+/// `takes_part(j)` is false (walls under free slip) are left out of the sums. `scratch` holds
+/// per-particle tensors for two-pass operators.
+
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "shoal/core/vec.hpp"
+
+namespace shoal {
+
+/// \brief Morris, Fox & Zhu (1997, J. Comput. Phys. 136) viscous term:
+/// \f$ a_i \mathrel{+}= \sum_j \frac{m_j(\mu_i+\mu_j)\, r_{ij}\cdot\nabla_i W_{ij}}{\rho_i\rho_j(r_{ij}^2+\eta^2)} (v_i - v_j) \f$.
+/// Cheap (one pass) and second order for Newtonian fluid; mu is evaluated at gamma_dot = 0
+/// unless a shear-rate field is supplied (the Newtonian case needs none).
+struct MorrisViscosity {
+    static constexpr const char* name = "morris";
+
+    template <class Hood, class S, int Dim, class MuOf, class TakesPart>
+    void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
+             std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S eta_sq,
+             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& /*scratch*/) const {
+        Hood::parallel_for(accel.size(), [&](std::size_t i) {
+            if (!is_fluid[i]) return;
+            const S mu_i = mu_of(i, S(0));
+            Vec<S, Dim> sum = Vec<S, Dim>::Zero();
+            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g) {
+                if (!takes_part(j)) return;
+                const S coeff = mass[j] * (mu_i + mu_of(j, S(0))) * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
+                sum += coeff * (v[i] - v[j]);
+            });
+            accel[i] += sum;
+        });
+    }
+};
+
+/// \brief The paper's eq. 5: \f$ a_i \mathrel{+}= \sum_j m_j (\tau_i/\rho_i^2 + \tau_j/\rho_j^2)\cdot\nabla_i W_{ij} \f$
+/// with \f$ \tau = 2\mu_{eff}(\dot\gamma) D \f$, \f$ D = (\nabla v + \nabla v^T)/2 \f$,
+/// \f$ \dot\gamma = \sqrt{2 D:D} \f$ and the SPH gradient
+/// \f$ \nabla v_i = \sum_j (m_j/\rho_j)(v_j - v_i)\otimes\nabla_i W_{ij} \f$ (Shao & Lo 2003).
+/// The path non-Newtonian laws take: mu depends on the local shear rate.
+struct StressDivergence {
+    static constexpr const char* name = "stress-divergence";
+
+    template <class Hood, class S, int Dim, class MuOf, class TakesPart>
+    void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
+             std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S /*eta_sq*/,
+             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& tau) const {
+        using M = Mat<S, Dim>;
+        const std::size_t n = accel.size();
+        tau.resize(n);
+        Hood::parallel_for(n, [&](std::size_t i) {
+            if (!takes_part(i)) {
+                tau[i] = M::Zero();
+                return;
+            }
+            M grad = M::Zero();
+            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>&, S, const Vec<S, Dim>& g) {
+                if (!takes_part(j)) return;
+                grad += (mass[j] / rho[j]) * (v[j] - v[i]) * g.transpose();
+            });
+            const M D = S(0.5) * (grad + grad.transpose());
+            const S gamma_dot = std::sqrt(S(2) * (D.array() * D.array()).sum());
+            tau[i] = S(2) * mu_of(i, gamma_dot) * D;
+        });
+        Hood::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid[i]) return;
+            Vec<S, Dim> sum = Vec<S, Dim>::Zero();
+            const M ti = tau[i] / (rho[i] * rho[i]);
+            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>&, S, const Vec<S, Dim>& g) {
+                if (!takes_part(j)) return;
+                sum += mass[j] * (ti + tau[j] / (rho[j] * rho[j])) * g;
+            });
+            accel[i] += sum;
+        });
+    }
+};
+
+}  // namespace shoal

@@ -1,0 +1,106 @@
+// The parts of the three-step ISPH solver that are validated so far (the scheme as a whole is
+// not yet: see docs/isph_status.md): free-surface flagging on a still tank, the pressure solve
+// report, moving-wall kinematics and the refusal of a fixed dt above the stability limits.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+using Catch::Matchers::Contains;
+using V = shoal::Vec<double, 2>;
+
+namespace {
+
+template <class Solver>
+typename Solver::state_type still_tank(const typename Solver::Options& o, double width, double depth) {
+    typename Solver::state_type state;
+    const double dx = o.sph.dx;
+    const double mass = shoal::lattice_mass<shoal::CubicSpline<2>>(dx, o.sph.h(), o.sph.rho0);
+    shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0, 0, mass);
+    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth), dx, 3, o.sph.rho0, true, mass);
+    return state;
+}
+
+template <class Solver>
+void check_top_layer_flagged(const char* policy) {
+    typename Solver::Options o;
+    o.sph.dx = 0.02;
+    const double depth = 0.4, width = 0.4;
+    auto state = still_tank<Solver>(o, width, depth);
+    Solver solver(o);
+    solver.step(state, 1e-4);
+    const auto& p = state.particles;
+    std::size_t flagged = 0, top = 0, wrong = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
+        const bool in_top_layer = p[shoal::field::position][i][1] > depth - o.sph.dx;
+        const bool is_flagged = p[shoal::field::free_surface][i] != 0;
+        top += in_top_layer;
+        flagged += is_flagged;
+        wrong += in_top_layer != is_flagged;
+    }
+    std::printf("still tank, %s: %zu flagged, %zu in the top layer, %zu misclassified\n", policy, flagged, top, wrong);
+    CHECK(top == static_cast<std::size_t>(std::lround(width / o.sph.dx)));
+    CHECK(wrong == 0);
+    const auto& report = solver.last_solve();
+    CHECK(report.converged);
+    CHECK(report.iterations > 0);
+    CHECK(report.residual <= 1e-5);
+}
+
+}  // namespace
+
+TEST_CASE("ISPH flags exactly the top layer of a still tank", "[isph]") {
+    check_top_layer_flagged<shoal::ThreeStepISPH<2>>("density ratio < 0.98");
+    check_top_layer_flagged<shoal::ThreeStepISPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::Newtonian,
+                                                 shoal::EigenBiCGSTAB<>, shoal::StressDivergence,
+                                                 shoal::DensityInvariantSource, shoal::PositionDivergenceSurface>>(
+        "div r < 1.5");
+}
+
+TEST_CASE("a moving wall follows its prescribed velocity law", "[isph]") {
+    using Solver = shoal::ThreeStepISPH<2>;
+    Solver::Options o;
+    o.sph.dx = 0.02;
+    auto state = still_tank<Solver>(o, 0.4, 0.2);
+    // A piston: a 3-layer block of wall particles to the left of the tank's left wall.
+    const std::size_t first = state.particles.size();
+    const auto piston = shoal::add_wall_box(state.particles, V(-0.2, 0), V(-0.08, 0.2), o.sph.dx, 1, o.sph.rho0);
+    REQUIRE(!piston.empty());
+    const shoal::SineVelocity<2> law{.amplitude = 0.05, .period = 0.5};
+    shoal::MovingBoundary<2> body{.name = "piston", .particles = piston, .velocity = law};
+    const V start = state.particles[shoal::field::position][first];
+    Solver solver(o, {}, {body});
+    const double dt = 1e-3;
+    for (int k = 0; k < 100; ++k) solver.step(state, dt);
+    const double t = state.time;
+    const double expected = law.amplitude * law.period / (2 * std::numbers::pi) * (1 - std::cos(2 * std::numbers::pi * t / law.period));
+    const V moved = state.particles[shoal::field::position][first] - start;
+    std::printf("piston displacement after %.3f s: %.6e m (analytic %.6e)\n", t, moved[0], expected);
+    CHECK(moved[0] == Approx(expected).epsilon(1e-4));
+    CHECK(moved[1] == 0.0);
+    CHECK(state.particles[shoal::field::velocity][first][0] == Approx(law(t)[0]).margin(1e-12));
+    // Fixed walls did not move.
+    CHECK(state.particles[shoal::field::position][first - 1] == state.particles[shoal::field::position_old][first - 1]);
+}
+
+TEST_CASE("a fixed dt above the stability limits is refused unless forced", "[isph][errors]") {
+    using Solver = shoal::ThreeStepISPH<2>;
+    Solver::Options o;
+    o.sph.dx = 0.02;
+    auto state = still_tank<Solver>(o, 0.2, 0.2);
+    Solver solver(o);
+    const shoal::TimeStepLimits limits = solver.limits(state);
+    CHECK(limits.binding() == "body-force");  // at rest, 0.25 sqrt(h/g) binds
+    CHECK(limits.body_force == Approx(0.25 * std::sqrt(o.sph.h() / 9.81)));
+    const double too_big = 2 * limits.smallest();
+    CHECK_THROWS_WITH(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big}, limits),
+                      Contains("'dt'") && Contains("body-force"));
+    CHECK(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big, .force = true}, limits) == too_big);
+    CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{}, limits) == limits.smallest());
+    CHECK_THROWS_AS(shoal::choose_time_step(shoal::FixedTimeStep{.dt = -1}, limits), shoal::invalid_argument);
+}
