@@ -14,6 +14,11 @@ shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighb
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp)
 shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp)
 
+# Validation against analytic solutions and experiments (slower; ctest label "validation").
+add_executable(test_validation validation/test_hydrostatic.cpp)
+target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
+catch_discover_tests(test_validation TEST_PREFIX "test_validation:" PROPERTIES LABELS "validation")
+
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/shoal/*.hpp")

@@ -1,0 +1,307 @@
+#pragma once
+/// \file
+/// \brief Weakly-compressible ("standard") SPH: the baseline the paper compares ISPH with.
+///
+/// Continuity \f$ d\rho_i/dt = \sum_j m_j (v_i - v_j)\cdot\nabla_i W_{ij} + \delta h c_0 \sum_j
+/// \frac{2 m_j(\rho_j - \rho_i)}{\rho_j}\frac{-r_{ij}\cdot\nabla_i W_{ij}}{r_{ij}^2+\eta^2} \f$ (density diffusion of
+/// Molteni & Colagrossi 2009, Comput. Phys. Commun. 180, between fluid particles), momentum
+/// \f$ dv_i/dt = g - \sum_j m_j (P_i/\rho_i^2 + P_j/\rho_j^2 + \Pi_{ij})\nabla_i W_{ij} + \f$ viscous
+/// policy, with Monaghan's artificial viscosity \f$ \Pi_{ij} = -\alpha c_0 h\, v_{ij}\cdot r_{ij} /
+/// (\bar\rho_{ij}(r_{ij}^2 + \eta^2)) \f$ for approaching pairs (Monaghan 1992), and Tait's
+/// equation of state \f$ P = B((\rho/\rho_0)^\gamma - 1) \f$, \f$ B = c_0^2\rho_0/\gamma \f$
+/// (Monaghan 1994, J. Comput. Phys. 110). Walls: the same particles as in ISPH, with pressure
+/// extrapolated from the fluid (Adami, Hu & Adams 2012) and density from the inverse equation
+/// of state. Time integration: the symplectic predictor-corrector of DualSPHysics (Crespo et
+/// al. 2015, Comput. Phys. Commun. 187), two rate evaluations per step.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/particles.hpp"
+#include "shoal/integrators/sph_common.hpp"
+#include "shoal/integrators/time_step.hpp"
+#include "shoal/kernels/cubic_spline.hpp"
+#include "shoal/neighbours/cell_list.hpp"
+#include "shoal/operators/viscosity.hpp"
+#include "shoal/rheology/newtonian.hpp"
+
+namespace shoal {
+
+/// \brief WCSPH solver (see the file comment for the equations).
+template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
+          template <int, class> class SearchT = CellList, class Rheology = Newtonian, class Viscous = MorrisViscosity>
+class WCSPH {
+public:
+    using kernel_type = KernelT<Dim, Scalar>;
+    using search_type = SearchT<Dim, Scalar>;
+    using vec_type = Vec<Scalar, Dim>;
+    using fields = FieldList<field::PositionOld, field::VelocityOld, field::DensityOld, field::Acceleration,
+                             field::DensityRate>;
+    using particles_type = ParticlesFor<Dim, Scalar, fields>;
+    using state_type = State<particles_type>;
+    using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
+    static constexpr int dim = Dim;
+    static constexpr const char* name = "wcsph";
+
+    struct Options {
+        SphParameters<Dim, Scalar> sph{};
+        Rheology rheology{};
+        Viscous viscous{};
+        double max_velocity = 0;  ///< expected maximum flow speed, m/s (sets c0 = 10 x it when sound_speed = 0)
+        double sound_speed = 0;   ///< c0, m/s; must be >= 10 x max_velocity
+        double gamma = 7;         ///< Tait exponent
+        double alpha = 0.02;      ///< artificial viscosity
+        double delta = 0.1;       ///< density diffusion (0: off)
+        double cfl = 0.2;         ///< dt <= cfl h / (c0 + |v|max)
+
+        [[nodiscard]] double c0() const { return sound_speed > 0 ? sound_speed : 10 * max_velocity; }
+        void validate() const {
+            sph.validate();
+            rheology.validate();
+            require_non_negative("max_velocity", max_velocity);
+            require_non_negative("sound_speed", sound_speed);
+            if (!(c0() > 0)) throw_invalid("sound_speed", sound_speed, "> 0 (or give max_velocity > 0)");
+            if (c0() < 10 * max_velocity * (1 - 1e-12))
+                throw_invalid("sound_speed", sound_speed, ">= 10 x max_velocity = " + detail::to_text(10 * max_velocity));
+            require_in_range("gamma", gamma, 1.0, 10.0);
+            require_in_range("alpha", alpha, 0.0, 2.0);
+            require_in_range("delta", delta, 0.0, 1.0);
+            require_in_range("cfl", cfl, 1e-6, 1.0);
+        }
+    };
+
+    explicit WCSPH(Options options, Domain<Dim, Scalar> domain = {}, std::vector<MovingBoundary<Dim, Scalar>> moving = {})
+        : options_((options.validate(), options)), hood_(options_.sph.h(), domain), moving_(std::move(moving)) {}
+
+    [[nodiscard]] const Options& options() const { return options_; }
+
+    /// \brief Tait pressure of density rho.
+    [[nodiscard]] Scalar pressure_of(Scalar rho) const {
+        const auto rho0 = options_.sph.rho0;
+        return stiffness() * (static_cast<Scalar>(std::pow(rho / rho0, options_.gamma)) - Scalar(1));
+    }
+    /// \brief Inverse of the equation of state.
+    [[nodiscard]] Scalar density_of(Scalar p) const {
+        const Scalar ratio = std::max(p / stiffness() + Scalar(1), Scalar(1e-3));
+        return options_.sph.rho0 * static_cast<Scalar>(std::pow(ratio, 1.0 / options_.gamma));
+    }
+    [[nodiscard]] Scalar stiffness() const {
+        const double c0 = options_.c0();
+        return static_cast<Scalar>(c0 * c0 * options_.sph.rho0 / options_.gamma);
+    }
+
+    /// \brief Sets pressure and density of fluid particles to the hydrostatic state below `surface_level`.
+    void set_hydrostatic(state_type& state, Scalar surface_level) const {
+        auto& p = state.particles;
+        const Scalar g = -options_.sph.gravity[Dim - 1];
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (!detail::is_fluid(p, i)) continue;
+            const Scalar depth = std::max(Scalar(0), surface_level - p[field::position][i][Dim - 1]);
+            p[field::pressure][i] = options_.sph.rho0 * g * depth;
+            p[field::density][i] = density_of(p[field::pressure][i]);
+        }
+    }
+
+    /// \brief Acoustic CFL (cfl h/(c0 + |v|max)), viscous (0.125 h^2 rho0/mu) and body-force
+    /// (0.25 sqrt(h/|a|max)) limits.
+    [[nodiscard]] TimeStepLimits limits(const state_type& state) const {
+        const auto& p = state.particles;
+        const double h = options_.sph.h();
+        double vmax = 0, amax = options_.sph.gravity.norm();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (!detail::is_fluid(p, i)) continue;
+            vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
+            amax = std::max(amax, static_cast<double>(p[field::acceleration][i].norm()));
+        }
+        TimeStepLimits l;
+        l.cfl = options_.cfl * h / (options_.c0() + vmax);
+        const double mu = options_.rheology.max_viscosity();
+        if (mu > 0) l.viscous = 0.125 * h * h * options_.sph.rho0 / mu;
+        if (amax > 0) l.body_force = 0.25 * std::sqrt(h / amax);
+        return l;
+    }
+
+    /// \brief One symplectic step: half-step predictor, rates at the midpoint, corrector.
+    void step(state_type& state, double dt_in) {
+        auto& p = state.particles;
+        if (!initialised_) initialise(state);
+        const auto dt = static_cast<Scalar>(dt_in);
+        const std::size_t n = p.size();
+        auto x = p[field::position];
+        auto v = p[field::velocity];
+        auto rho = p[field::density];
+        auto x_old = p[field::position_old];
+        auto v_old = p[field::velocity_old];
+        auto rho_old = p[field::density_old];
+        auto a = p[field::acceleration];
+        auto drho = p[field::density_rate];
+        for (std::size_t i = 0; i < n; ++i) {
+            x_old[i] = x[i];
+            v_old[i] = v[i];
+            rho_old[i] = rho[i];
+        }
+        set_boundary_velocity(p, state.time, dt_in);
+        compute_rates(p);
+        // Predictor to t + dt/2.
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!is_fluid_[i]) continue;
+            x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * v_old[i]));
+            v[i] = v_old[i] + Scalar(0.5) * dt * a[i];
+            rho[i] = rho_old[i] + Scalar(0.5) * dt * drho[i];
+        }
+        move_boundaries(p, state.time, dt_in, 0.5);
+        set_boundary_velocity(p, state.time + 0.5 * dt_in, dt_in);
+        compute_rates(p);
+        // Corrector to t + dt.
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!is_fluid_[i]) continue;
+            v[i] = v_old[i] + dt * a[i];
+            x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * (v[i] + v_old[i])));
+            const Scalar eps = -drho[i] / rho[i] * dt;
+            rho[i] = rho_old[i] * (Scalar(2) - eps) / (Scalar(2) + eps);
+        }
+        move_boundaries(p, state.time, dt_in, 1.0);
+        set_boundary_velocity(p, state.time + dt_in, dt_in);
+        auto P = p[field::pressure];
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) P[i] = pressure_of(rho[i]);
+        state.time += dt_in;
+        ++state.step;
+    }
+
+    void initialise(state_type& state) {
+        auto& p = state.particles;
+        detail::check_scene(p);
+        hood_.domain().check_positions(p[field::position]);
+        const std::size_t n = p.size();
+        is_fluid_.assign(n, 0);
+        for (std::size_t i = 0; i < n; ++i) is_fluid_[i] = detail::is_fluid(p, i);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i] && !(p[field::density][i] > 0)) p[field::density][i] = options_.sph.rho0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i]);
+        viscous_velocity_.assign(n, vec_type::Zero());
+        walls_.resize(n);
+        initialised_ = true;
+    }
+
+private:
+    void set_boundary_velocity(particles_type& p, double t, double dt) {
+        auto v = p[field::velocity];
+        for (const auto& body : moving_) {
+            const vec_type u = body.velocity(t), acc = body.acceleration(t, dt);
+            for (std::size_t i : body.particles) {
+                v[i] = u;
+                walls_.acceleration[i] = acc;
+            }
+        }
+    }
+
+    // Moves moving-boundary particles from their position at t by fraction * dt.
+    void move_boundaries(particles_type& p, double t, double dt, double fraction) {
+        auto x = p[field::position];
+        const auto x_old = p[field::position_old];
+        for (const auto& body : moving_) {
+            const vec_type u = body.velocity(t + 0.5 * fraction * dt);
+            for (std::size_t i : body.particles)
+                x[i] = hood_.domain().wrap(vec_type(x_old[i] + static_cast<Scalar>(fraction * dt) * u));
+        }
+    }
+
+    // Fills acceleration and density rate at the current positions, velocities and densities.
+    void compute_rates(particles_type& p) {
+        const std::size_t n = p.size();
+        const auto x = p[field::position];
+        const auto v = p[field::velocity];
+        const auto m = p[field::mass];
+        auto rho = p[field::density];
+        auto P = p[field::pressure];
+        auto a = p[field::acceleration];
+        auto drho = p[field::density_rate];
+        hood_.update(x);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) P[i] = pressure_of(rho[i]);
+        // Walls: pressure extrapolated from the fluid, density from the inverse equation of state.
+        update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho), walls_);
+        Neighbourhood_t::parallel_for(n, [&](std::size_t w) {
+            if (is_fluid_[w]) return;
+            Scalar sum = 0;
+            if (walls_.weight_sum[w] > Scalar(0)) {
+                hood_.search().for_each_neighbour(w, [&](std::size_t f, const vec_type&, Scalar r2) {
+                    if (is_fluid_[f]) sum += P[f] * hood_.kernel().W(std::sqrt(r2), hood_.h());
+                });
+                sum = sum / walls_.weight_sum[w] + walls_.hydrostatic[w];
+            }
+            P[w] = std::max(sum, Scalar(0));  // a wall does not pull on the fluid
+            rho[w] = density_of(P[w]);
+        });
+        const Scalar h = hood_.h(), c0 = static_cast<Scalar>(options_.c0());
+        const Scalar eta_sq = options_.sph.eta_sq_factor * h * h;
+        const auto alpha = static_cast<Scalar>(options_.alpha), delta = static_cast<Scalar>(options_.delta);
+        const vec_type g = options_.sph.gravity;
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid_[i]) {
+                a[i] = vec_type::Zero();
+                drho[i] = 0;
+                return;
+            }
+            vec_type acc = g;
+            Scalar rate = 0;
+            const Scalar pi = P[i] / (rho[i] * rho[i]);
+            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& gw) {
+                const vec_type vij = v[i] - v[j];
+                rate += m[j] * vij.dot(gw);
+                if (delta > 0 && is_fluid_[j]) {
+                    // Fourtakas et al. (2019): diffuse only the non-hydrostatic part of rho_j - rho_i.
+                    const Scalar rho_h = hydrostatic_density_difference(-rij);
+                    rate += delta * h * c0 * Scalar(2) * m[j] / rho[j] * (rho[j] - rho[i] - rho_h) * (-rij.dot(gw)) /
+                            (r * r + eta_sq);
+                }
+                Scalar pij = pi + P[j] / (rho[j] * rho[j]);
+                const Scalar vr = vij.dot(rij);
+                if (vr < 0) pij += -alpha * c0 * h * vr / (Scalar(0.5) * (rho[i] + rho[j]) * (r * r + eta_sq));
+                acc -= m[j] * pij * gw;
+            });
+            a[i] = acc;
+            drho[i] = rate;
+        });
+        // Physical viscosity (walls give ghost velocities for no-slip).
+        const bool no_slip = options_.sph.wall_slip == WallSlip::no_slip;
+        for (std::size_t i = 0; i < n; ++i) viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
+        const auto& rheology = options_.rheology;
+        if (rheology.max_viscosity() > 0) {
+            auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
+            auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
+            options_.viscous.add(hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_),
+                                 std::span<const Scalar>(rho), std::span<const unsigned char>(is_fluid_), mu_of, takes_part,
+                                 eta_sq, a, tensor_scratch_);
+        }
+    }
+
+    // rho0 ((1 + rho0 g.(x_j - x_i) / B)^(1/gamma) - 1): the hydrostatic density of j relative to i
+    // (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190).
+    [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji) const {
+        const Scalar rho0 = options_.sph.rho0;
+        const Scalar ratio = Scalar(1) + rho0 * options_.sph.gravity.dot(x_ji) / stiffness();
+        return rho0 * (static_cast<Scalar>(std::pow(std::max(ratio, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
+    }
+
+    Options options_;
+    Neighbourhood_t hood_;
+    std::vector<MovingBoundary<Dim, Scalar>> moving_;
+    WallState<Dim, Scalar> walls_;
+    bool initialised_ = false;
+    std::vector<unsigned char> is_fluid_;
+    std::vector<vec_type> viscous_velocity_;
+    std::vector<Mat<Scalar, Dim>> tensor_scratch_;
+};
+
+}  // namespace shoal
