@@ -5,7 +5,9 @@ include(Catch)
 function(shoal_add_test_suite name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit")
+  # One OpenMP thread per test: ctest -j runs tests side by side, and oversubscribed OpenMP
+  # threads that spin-wait slow everything down by an order of magnitude.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
 shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp)
@@ -17,7 +19,8 @@ shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp)
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
 add_executable(test_validation validation/test_hydrostatic.cpp)
 target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
-catch_discover_tests(test_validation TEST_PREFIX "test_validation:" PROPERTIES LABELS "validation")
+catch_discover_tests(test_validation TEST_PREFIX "test_validation:" PROPERTIES LABELS "validation"
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
