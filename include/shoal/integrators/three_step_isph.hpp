@@ -113,10 +113,8 @@ public:
         for (const auto& body : moving_) vmax = std::max(vmax, static_cast<double>(body.velocity(state.time).norm()));
         TimeStepLimits l;
         if (vmax > 0) l.cfl = options_.cfl * h / vmax;
-        const double mu = options_.rheology.max_viscosity();
-        if (mu > 0) l.viscous = 0.125 * h * h * options_.sph.rho0 / mu;
-        const double g = options_.sph.gravity.norm();
-        if (g > 0) l.body_force = 0.25 * std::sqrt(h / g);
+        l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
+        l.body_force = body_force_limit(h, options_.sph.gravity.norm());
         return l;
     }
 

@@ -123,9 +123,8 @@ public:
         }
         TimeStepLimits l;
         l.cfl = options_.cfl * h / (options_.c0() + vmax);
-        const double mu = options_.rheology.max_viscosity();
-        if (mu > 0) l.viscous = 0.125 * h * h * options_.sph.rho0 / mu;
-        if (amax > 0) l.body_force = 0.25 * std::sqrt(h / amax);
+        l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
+        l.body_force = body_force_limit(h, amax);
         return l;
     }
 
