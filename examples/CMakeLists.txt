@@ -4,3 +4,4 @@ function(shoal_add_example name)
 endfunction()
 
 shoal_add_example(summation_density)
+shoal_add_example(dam_break)

@@ -53,3 +53,16 @@ add_test(NAME package_add_subdirectory
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
 set_tests_properties(package_find_package package_add_subdirectory PROPERTIES LABELS "package")
+
+# The VTU/PVD output read back by a real reader (meshio, Debian's python3-meshio).
+if(SHOAL_BUILD_EXAMPLES)
+  # Debian's interpreter, where python3-meshio lives (not a pyenv or venv python first on PATH).
+  find_program(SHOAL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT SHOAL_SYSTEM_PYTHON)
+    find_program(SHOAL_SYSTEM_PYTHON python3 REQUIRED)
+  endif()
+  add_test(NAME io_vtu_read_back_with_meshio
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/check_vtu_meshio.py
+            $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/io_vtu)
+  set_tests_properties(io_vtu_read_back_with_meshio PROPERTIES LABELS "io" ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()

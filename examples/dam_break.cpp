@@ -1,0 +1,116 @@
+// dam_break: the paper's validation problem. A water column (width a, height 2a by default
+// 1 m x 2 m) collapses in a tank; writes OUT/front.csv (t,front_x,column_height), VTU snapshots
+// with a ParaView series, and the summary line. Exit codes: 2 bad input, 3 numerical failure.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <shoal/integrators/three_step_isph.hpp>
+#include <shoal/integrators/wcsph.hpp>
+#include <shoal/io/cli.hpp>
+#include <shoal/io/csv.hpp>
+#include <shoal/io/vtu.hpp>
+#include <shoal/kernels/quintic_spline.hpp>
+#include <shoal/kernels/wendland.hpp>
+#include <shoal/run.hpp>
+#include <shoal/scenes/dam_break.hpp>
+
+namespace {
+
+struct Options {
+    std::string solver = "wcsph", kernel = "cubic", out = "dam_break_out";
+    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
+    std::optional<double> dt;
+    shoal::DamBreakGeometry geometry{};
+    int threads = 0;
+};
+
+template <class Solver>
+void configure(typename Solver::Options& o, const Options& opt) {
+    o.sph.dx = opt.dx;
+    if constexpr (requires { o.max_velocity; }) {
+        o.max_velocity = 2 * std::sqrt(9.81 * opt.geometry.column_height);  // shallow-water front speed
+        o.alpha = 0.1;
+    }
+}
+
+template <template <int, class> class Kernel, class Solver>
+int simulate(const Options& opt) {
+    typename Solver::Options so;
+    configure<Solver>(so, opt);
+    typename Solver::state_type state;
+    const int layers = shoal::wall_layers_for<Kernel<2, double>>(so.sph.h_over_dx);
+    shoal::build_dam_break(state.particles, opt.geometry, opt.dx, so.sph.rho0, layers);
+    Solver solver(so);
+    if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, opt.geometry.column_height);
+
+    shoal::RunOptions run;
+    run.t_end = opt.t_end;
+    run.output_every = opt.output_every;
+    if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
+    run.validate();  // before anything is written
+
+    std::filesystem::create_directories(opt.out);
+    shoal::CsvWriter front(std::filesystem::path(opt.out) / "front.csv", "t,front_x,column_height");
+    shoal::PvdSeries series(std::filesystem::path(opt.out) / "particles.pvd");
+    double next_vtu = 0;
+    const auto summary = shoal::run(solver, state, run, [&](const auto& s) {
+        const auto f = shoal::measure_dam_break(s.particles, opt.dx);
+        front.row(s.time, f.front_x, f.column_height);
+        if (s.time >= next_vtu - 1e-9 || s.time >= opt.t_end - 1e-9) {
+            const std::string name = "particles_" + std::to_string(series.size()) + ".vtu";
+            shoal::write_vtu(std::filesystem::path(opt.out) / name, s.particles);
+            series.add(s.time, name);
+            next_vtu += opt.vtu_every;
+        }
+    });
+    std::fprintf(stderr, "%s\n", summary.line().c_str());
+    return 0;
+}
+
+template <template <int, class> class Kernel>
+int with_kernel(const Options& opt) {
+    if (opt.solver == "wcsph") return simulate<Kernel, shoal::WCSPH<2, double, Kernel>>(opt);
+    std::fprintf(stderr, "dam_break: warning: the ISPH solver is experimental and not yet validated\n");
+    return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options opt;
+    shoal::CommandLine cli("dam_break", "2D dam break (Martin & Moyce 1952 geometry by default: column a x 2a).");
+    cli.choice("solver", opt.solver, "time integration scheme", {"isph", "wcsph"})
+        .choice("kernel", opt.kernel, "smoothing kernel", {"cubic", "wendland-c2", "wendland-c4", "quintic"})
+        .number("dx", opt.dx, "particle spacing, m", 1e-4, 1.0)
+        .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e4)
+        .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive)", 1e-9, 1.0)
+        .number("column-width", opt.geometry.column_width, "water column width a, m", 1e-3, 1e3)
+        .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
+        .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)
+        .number("tank-height", opt.geometry.tank_height, "tank height, m", 1e-3, 1e3)
+        .number("output-every", opt.output_every, "seconds between front.csv rows", 1e-6, 1e4)
+        .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
+        .text("out", opt.out, "output folder")
+        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024);
+    try {
+        if (!cli.parse(argc, argv)) return 0;
+        opt.geometry.validate();
+        if (opt.threads > 0) shoal::set_threads(opt.threads);
+        if (opt.kernel == "cubic") return with_kernel<shoal::CubicSpline>(opt);
+        if (opt.kernel == "wendland-c2") return with_kernel<shoal::WendlandC2>(opt);
+        if (opt.kernel == "wendland-c4") return with_kernel<shoal::WendlandC4>(opt);
+        return with_kernel<shoal::QuinticSpline>(opt);
+    } catch (const shoal::invalid_argument& e) {
+        std::fprintf(stderr, "dam_break: %s\n", e.what());
+        return 2;
+    } catch (const shoal::numerical_failure& e) {
+        std::fprintf(stderr, "dam_break: %s\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "dam_break: %s\n", e.what());
+        return 3;
+    }
+}

@@ -1,0 +1,144 @@
+#pragma once
+/// \file
+/// \brief Command-line options for the drivers: declared with a name, a help text, a default and
+/// a valid range; parsing errors name the option, the value and what is valid.
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shoal/core/errors.hpp"
+
+namespace shoal {
+
+/// \brief A minimal `--name value` parser (plus `--flag`s and `--help`).
+class CommandLine {
+public:
+    explicit CommandLine(std::string program, std::string description)
+        : program_(std::move(program)), description_(std::move(description)) {}
+
+    /// \brief A real-valued option with default and closed valid range [lo, hi].
+    CommandLine& number(std::string name, double& target, std::string help, double lo, double hi) {
+        add(name, help + " (default " + detail::to_text(target) + ", range [" + detail::to_text(lo) + ", " +
+                          detail::to_text(hi) + "])",
+            [name, &target, lo, hi](std::string_view text) {
+                target = parse_number(name, text);
+                if (!(target >= lo && target <= hi))
+                    throw invalid_argument("option --" + name + ": " + std::string(text) + " is outside the valid range [" +
+                                           detail::to_text(lo) + ", " + detail::to_text(hi) + "]");
+            });
+        return *this;
+    }
+    /// \brief An optional real-valued option (absent: std::nullopt), range [lo, hi].
+    CommandLine& optional_number(std::string name, std::optional<double>& target, std::string help, double lo, double hi) {
+        add(name, help + " (range [" + detail::to_text(lo) + ", " + detail::to_text(hi) + "])",
+            [name, &target, lo, hi](std::string_view text) {
+                const double v = parse_number(name, text);
+                if (!(v >= lo && v <= hi))
+                    throw invalid_argument("option --" + name + ": " + std::string(text) + " is outside the valid range [" +
+                                           detail::to_text(lo) + ", " + detail::to_text(hi) + "]");
+                target = v;
+            });
+        return *this;
+    }
+    /// \brief An integer option in [lo, hi].
+    CommandLine& integer(std::string name, int& target, std::string help, int lo, int hi) {
+        add(name, help + " (default " + std::to_string(target) + ", range [" + std::to_string(lo) + ", " + std::to_string(hi) + "])",
+            [name, &target, lo, hi](std::string_view text) {
+                const double v = parse_number(name, text);
+                if (v != static_cast<double>(static_cast<long long>(v)) || v < lo || v > hi)
+                    throw invalid_argument("option --" + name + ": " + std::string(text) + " is not an integer in [" +
+                                           std::to_string(lo) + ", " + std::to_string(hi) + "]");
+                target = static_cast<int>(v);
+            });
+        return *this;
+    }
+    /// \brief A choice among fixed words.
+    CommandLine& choice(std::string name, std::string& target, std::string help, std::vector<std::string> allowed) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : "|") + a;
+        add(name, help + " (" + list + ", default " + target + ")", [name, &target, allowed, list](std::string_view text) {
+            for (const auto& a : allowed)
+                if (a == text) {
+                    target = a;
+                    return;
+                }
+            throw invalid_argument("option --" + name + ": '" + std::string(text) + "' is not one of " + list);
+        });
+        return *this;
+    }
+    /// \brief A free-text option (a path).
+    CommandLine& text(std::string name, std::string& target, std::string help) {
+        add(name, help + " (default " + target + ")", [name, &target](std::string_view t) {
+            if (t.empty()) throw invalid_argument("option --" + name + ": the value is empty");
+            target = std::string(t);
+        });
+        return *this;
+    }
+    /// \brief A switch without value.
+    CommandLine& flag(std::string name, bool& target, std::string help) {
+        flags_[name] = &target;
+        help_.push_back("  --" + name + "\n      " + help);
+        return *this;
+    }
+
+    /// \brief Parses argv. Returns false when --help was asked (the usage is then printed).
+    /// Throws `invalid_argument` naming the option on any error.
+    bool parse(int argc, const char* const* argv) {
+        for (int a = 1; a < argc; ++a) {
+            const std::string_view arg = argv[a];
+            if (arg == "--help" || arg == "-h") {
+                std::fputs(usage().c_str(), stdout);
+                return false;
+            }
+            if (arg.substr(0, 2) != "--") throw invalid_argument("unexpected argument '" + std::string(arg) + "' (see --help)");
+            const std::string name(arg.substr(2));
+            if (auto f = flags_.find(name); f != flags_.end()) {
+                *f->second = true;
+                continue;
+            }
+            const auto o = options_.find(name);
+            if (o == options_.end()) throw invalid_argument("unknown option --" + name + " (see --help)");
+            if (a + 1 >= argc) throw invalid_argument("option --" + name + " needs a value");
+            o->second(argv[++a]);
+        }
+        return true;
+    }
+
+    [[nodiscard]] std::string usage() const {
+        std::string u = "usage: " + program_ + " [options]\n" + description_ + "\n\noptions:\n";
+        for (const auto& h : help_) u += h + "\n";
+        return u + "  --help\n      print this help\n";
+    }
+
+private:
+    void add(const std::string& name, const std::string& help, std::function<void(std::string_view)> set) {
+        options_[name] = std::move(set);
+        help_.push_back("  --" + name + " VALUE\n      " + help);
+    }
+    static double parse_number(const std::string& name, std::string_view text) {
+        const std::string s(text);
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v))
+            throw invalid_argument("option --" + name + ": '" + s + "' is not a finite number");
+        return v;
+    }
+
+    std::string program_, description_;
+    std::map<std::string, std::function<void(std::string_view)>> options_;
+    std::map<std::string, bool*> flags_;
+    std::vector<std::string> help_;
+};
+
+}  // namespace shoal

@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// \brief The time loop: time-step control, output cadence, progress and failure checks, so
+/// drivers only build a scene, pick policies and call `shoal::run`.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <variant>
+
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/integrators/time_step.hpp"
+
+namespace shoal {
+
+/// \brief What `run` should do.
+struct RunOptions {
+    double t_end = 1.0;                              ///< s
+    TimeStepControl time_step = AdaptiveTimeStep{};  ///< adaptive (default) or fixed
+    double output_every = 0.0;                       ///< s between outputs (0: first and last state only)
+    double progress_every_s = 5.0;                   ///< wall seconds between progress lines on stderr (0: none)
+
+    void validate() const {
+        require_positive("t_end", t_end);
+        require_non_negative("output_every", output_every);
+        require_non_negative("progress_every_s", progress_every_s);
+        std::visit([](const auto& c) { c.validate(); }, time_step);
+    }
+};
+
+/// \brief What a run did; `line()` is the summary every driver prints on stderr.
+struct RunSummary {
+    std::size_t particles = 0, steps = 0;
+    double sim_time = 0, wall_s = 0;
+    double ppe_iterations = 0;  ///< total over the run (ISPH)
+    bool has_ppe = false;
+
+    [[nodiscard]] double particle_steps_per_s() const {
+        return wall_s > 0 ? static_cast<double>(particles) * static_cast<double>(steps) / wall_s : 0.0;
+    }
+    [[nodiscard]] std::string line() const {
+        std::ostringstream os;
+        os << "summary: particles=" << particles << " steps=" << steps << " sim_time=" << sim_time << " wall_s=" << wall_s
+           << " particle_steps_per_s=" << particle_steps_per_s();
+        if (has_ppe) os << " ppe_iterations_mean=" << (steps ? ppe_iterations / static_cast<double>(steps) : 0.0);
+        return os.str();
+    }
+};
+
+namespace detail {
+/// Throws numerical_failure naming the first particle whose position or velocity is not finite.
+template <class P>
+void check_finite(const P& p, std::size_t step, double time) {
+    const auto x = p[field::position];
+    const auto v = p[field::velocity];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const char* what = !x[i].allFinite() ? "position" : !v[i].allFinite() ? "velocity" : nullptr;
+        if (what)
+            throw numerical_failure("shoal: non-finite " + std::string(what) + " of particle " + std::to_string(i) +
+                                    " after step " + std::to_string(step) + " at t = " + to_text(time) +
+                                    " s (last finite position " + Domain<P::dim, typename P::scalar_type>::format(
+                                                                     p[field::position_old][i]) + ")");
+    }
+}
+}  // namespace detail
+
+/// \brief Advances `state` to `options.t_end`. `on_output(state)` is called for the initial
+/// state, at every multiple of `output_every` (the step is shortened to land on it) and at the end.
+template <class Solver, class OnOutput>
+RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOptions& options, OnOutput&& on_output) {
+    options.validate();
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    auto last_progress = start;
+    RunSummary summary;
+    summary.particles = state.particles.size();
+    const double t0 = state.time;
+    const double eps = 1e-12 * std::max(1.0, options.t_end);
+    double next_output = options.output_every > 0 ? t0 + options.output_every : options.t_end;
+    on_output(static_cast<const typename Solver::state_type&>(state));
+    const std::size_t first_step = state.step;
+    while (state.time < options.t_end - eps) {
+        double dt = choose_time_step(options.time_step, solver.limits(state));
+        const double target = std::min(next_output, options.t_end);
+        if (state.time + dt > target - eps) dt = target - state.time;
+        try {
+            solver.step(state, dt);
+        } catch (const out_of_domain& e) {
+            throw numerical_failure("shoal: a particle left the domain in step " + std::to_string(state.step + 1) +
+                                    " at t = " + detail::to_text(state.time) + " s: " + e.what());
+        }
+        detail::check_finite(state.particles, state.step, state.time);
+        if constexpr (requires { solver.last_solve(); }) {
+            summary.has_ppe = true;
+            summary.ppe_iterations += solver.last_solve().iterations;
+        }
+        if (state.time >= target - eps && state.time < options.t_end - eps) {
+            on_output(static_cast<const typename Solver::state_type&>(state));
+            next_output += options.output_every;
+        }
+        const auto now = clock::now();
+        if (options.progress_every_s > 0 && std::chrono::duration<double>(now - last_progress).count() >= options.progress_every_s) {
+            last_progress = now;
+            const double elapsed = std::chrono::duration<double>(now - start).count();
+            const double done = (state.time - t0) / (options.t_end - t0);
+            std::fprintf(stderr, "progress: t=%.5g s of %.5g, step %zu, dt=%.3e s, %.0f%%, ETA %.0f s\n", state.time,
+                         options.t_end, state.step, dt, 100 * done, done > 0 ? elapsed * (1 - done) / done : 0.0);
+        }
+    }
+    on_output(static_cast<const typename Solver::state_type&>(state));
+    summary.steps = state.step - first_step;
+    summary.sim_time = state.time;
+    summary.wall_s = std::chrono::duration<double>(clock::now() - start).count();
+    return summary;
+}
+
+}  // namespace shoal

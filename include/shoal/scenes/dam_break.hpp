@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// \brief The dam-break scene (Martin & Moyce 1952; Koshizuka & Oka 1996): a water column of
+/// width a and height 2a at the upstream wall of a tank, and its surge-front measurements.
+
+#include <algorithm>
+#include <cstddef>
+
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/vec.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace shoal {
+
+/// \brief Dam-break geometry in metres; the tank's upstream wall is at x = 0, its bed at y = 0.
+struct DamBreakGeometry {
+    double column_width = 1.0;
+    double column_height = 2.0;
+    double tank_length = 4.0;
+    double tank_height = 3.0;
+
+    void validate() const {
+        require_positive("column_width", column_width);
+        require_positive("column_height", column_height);
+        require_positive("tank_length", tank_length);
+        require_positive("tank_height", tank_height);
+        if (column_width > tank_length) throw_invalid("column_width", column_width, "<= tank_length = " + detail::to_text(tank_length));
+        if (column_height > tank_height)
+            throw_invalid("column_height", column_height, "<= tank_height = " + detail::to_text(tank_height));
+    }
+};
+
+/// \brief Fills `particles` with the 2D dam break: the column on the lattice of spacing dx, and
+/// `layers` layers of wall particles around the tank (open top). `mass` as in add_fluid_block.
+template <class P>
+void build_dam_break(P& particles, const DamBreakGeometry& g, double dx, double rho0, int layers, double mass = 0) {
+    static_assert(P::dim == 2, "shoal: the dam-break scene is 2D");
+    g.validate();
+    require_positive("dx", dx);
+    using V = Vec<typename P::scalar_type, 2>;
+    using S = typename P::scalar_type;
+    if (g.column_width < 2 * dx || g.column_height < 2 * dx)
+        throw_invalid("dx", dx, "at most half the column width and height");
+    add_fluid_block(particles, V(0, 0), V(S(g.column_width), S(g.column_height)), S(dx), S(rho0), 0, S(mass));
+    add_wall_box(particles, V(0, 0), V(S(g.tank_length), S(g.tank_height)), S(dx), layers, S(rho0), true, S(mass));
+}
+
+/// \brief Surge-front position (from the upstream wall) and residual column height (at the
+/// upstream wall), both to the particles' outer edge (+ dx/2), as Martin & Moyce measured them.
+struct DamBreakFront {
+    double front_x = 0;
+    double column_height = 0;
+};
+
+template <class P>
+DamBreakFront measure_dam_break(const P& particles, double dx) {
+    DamBreakFront f;
+    const auto x = particles[field::position];
+    const auto kind = particles[field::kind];
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (kind[i] != ParticleKind::fluid) continue;
+        f.front_x = std::max(f.front_x, static_cast<double>(x[i][0]) + 0.5 * dx);
+        if (x[i][0] < 2 * dx) f.column_height = std::max(f.column_height, static_cast<double>(x[i][1]) + 0.5 * dx);
+    }
+    return f;
+}
+
+}  // namespace shoal
