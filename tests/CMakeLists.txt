@@ -17,8 +17,17 @@ shoal_add_test_suite(test_scenes scenes/test_lattice.cpp)
 shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp)
 
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
-add_executable(test_validation validation/test_hydrostatic.cpp)
+# The experimental data live outside the repository, in ../shared/data/validation.
+set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
+set(_validation_sources validation/test_hydrostatic.cpp)
+if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
+  list(APPEND _validation_sources validation/test_dam_break.cpp)
+else()
+  message(WARNING "validation data not found in ${SHOAL_VALIDATION_DATA_DIR}: the dam-break comparison is left out")
+endif()
+add_executable(test_validation ${_validation_sources})
 target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
+target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
 catch_discover_tests(test_validation TEST_PREFIX "test_validation:" PROPERTIES LABELS "validation"
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 

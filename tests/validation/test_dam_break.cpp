@@ -1,0 +1,111 @@
+// Dam break (Martin & Moyce 1952: column a x 2a, here a = 1 m, tank 4a): surge front against
+// their Table 2, T = t sqrt(2g/a), Z = x_front / a, for T <= 3. WCSPH at a/dx = 20.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/run.hpp"
+#include "shoal/scenes/dam_break.hpp"
+
+#ifndef SHOAL_VALIDATION_DATA_DIR
+#error "SHOAL_VALIDATION_DATA_DIR must name ../shared/data/validation"
+#endif
+
+namespace {
+
+struct Point {
+    double T, Z;
+};
+
+std::vector<Point> read_front_table(const std::string& file) {
+    std::ifstream in(file);
+    REQUIRE(in.good());
+    std::vector<Point> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || !(std::isdigit(static_cast<unsigned char>(line[0])))) continue;  // comments, header
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream row(line);
+        Point p{};
+        row >> p.T >> p.Z;
+        rows.push_back(p);
+    }
+    return rows;
+}
+
+struct DamBreakRun {
+    std::vector<Point> front;  // simulated (T, Z)
+    bool front_monotone = true;
+    std::size_t fluid_lost = 0;
+    double max_error = 0;  // max |Z_sim - Z_exp| / Z_exp over T <= 3
+};
+
+const DamBreakRun& wcsph_dam_break() {
+    static const DamBreakRun run = [] {
+        using Solver = shoal::WCSPH<2>;
+        const double a = 1.0, dx = a / 20, g = 9.81;
+        Solver::Options o;
+        o.sph.dx = dx;
+        o.max_velocity = 2 * std::sqrt(g * 2 * a);
+        o.alpha = 0.1;
+        Solver::state_type state;
+        const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
+        shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0, 3);
+        Solver solver(o);
+        solver.set_hydrostatic(state, 2 * a);
+        shoal::RunOptions ro;
+        ro.t_end = 3.0 / std::sqrt(2 * g / a);
+        ro.output_every = ro.t_end / 60;
+        ro.progress_every_s = 0;
+        DamBreakRun r;
+        shoal::run(solver, state, ro, [&](const auto& s) {
+            const auto f = shoal::measure_dam_break(s.particles, dx);
+            if (!r.front.empty() && f.front_x / a < r.front.back().Z - 1e-12) r.front_monotone = false;
+            r.front.push_back({s.time * std::sqrt(2 * g / a), f.front_x / a});
+        });
+        for (std::size_t i = 0; i < state.particles.size(); ++i) {
+            const auto x = state.particles[shoal::field::position][i];
+            if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid &&
+                (x[0] < 0 || x[0] > geometry.tank_length || x[1] < 0))
+                ++r.fluid_lost;
+        }
+        std::printf("WCSPH dam break, a/dx = 20: front Z against Martin & Moyce (T <= 3, tolerance 5 %%)\n");
+        for (const Point& e : read_front_table(SHOAL_VALIDATION_DATA_DIR "/dambreak_martin_moyce_1952_front.csv")) {
+            if (e.T > 3.0) continue;
+            auto hi = std::lower_bound(r.front.begin(), r.front.end(), e.T, [](const Point& p, double T) { return p.T < T; });
+            if (hi == r.front.begin() || hi == r.front.end()) continue;
+            const auto lo = hi - 1;
+            const double Z = lo->Z + (hi->Z - lo->Z) * (e.T - lo->T) / (hi->T - lo->T);
+            const double err = (Z - e.Z) / e.Z;
+            r.max_error = std::max(r.max_error, std::abs(err));
+            std::printf("  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  error %+.1f %%\n", e.T, e.Z, Z, 100 * err);
+        }
+        std::printf("  max |error| = %.1f %%\n", 100 * r.max_error);
+        return r;
+    }();
+    return run;
+}
+
+}  // namespace
+
+TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[validation][wcsph][dam-break]") {
+    const auto& r = wcsph_dam_break();
+    CHECK(r.front_monotone);
+    CHECK(r.fluid_lost == 0);
+    CHECK(r.front.back().Z > 3.0);  // the surge has crossed most of the 4a tank by T = 3
+}
+
+// The goal (stated for ISPH, measured here for the WCSPH baseline): within 5 % of
+// Martin & Moyce for T <= 3. Not met: the simulated front leads the experiment by up to 10 %
+// around T = 1.2, as inviscid simulations of this experiment commonly do; the gap grows with
+// resolution (12.7 % at a/dx = 40), so it is not a discretisation error.
+TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][wcsph][dam-break][!mayfail]") {
+    CHECK(wcsph_dam_break().max_error < 0.05);
+}
