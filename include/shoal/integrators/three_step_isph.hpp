@@ -148,6 +148,7 @@ public:
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        wall_density_part(p, wall_part_);
         viscous_step(p, S_dt);
 
         // Step 3: move with V**, rho* by summation, free surface, PPE, pressure correction.
@@ -157,6 +158,11 @@ public:
         move_boundaries(x, x_old, state.time, dt_in);
         hood_.update(x);
         hood_.summation_density(m, rho);
+        // The walls' share of rho* is taken at r(t): the wall rows of the pressure system already
+        // carry the wall-normal motion (Neumann data), so the source must not count it again.
+        wall_density_part(p, wall_part_now_);
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
@@ -229,6 +235,19 @@ private:
             const vec_type u = body.velocity(t + 0.5 * dt);
             for (std::size_t i : body.particles) x[i] = hood_.domain().wrap(vec_type(x_old[i] + static_cast<Scalar>(dt) * u));
         }
+    }
+
+    void wall_density_part(const particles_type& p, std::vector<Scalar>& out) const {
+        const auto m = p[field::mass];
+        out.assign(p.size(), Scalar(0));
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
+            Scalar sum = 0;
+            hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
+                if (!is_fluid_[j]) sum += m[j] * hood_.kernel().W(std::sqrt(r2), hood_.h());
+            });
+            out[i] = sum;
+        });
     }
 
     void viscous_step(particles_type& p, Scalar dt) {
@@ -374,7 +393,7 @@ private:
     SolveReport last_solve_;
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
-    std::vector<Scalar> rho_force_, divergence_;
+    std::vector<Scalar> rho_force_, divergence_, wall_part_, wall_part_now_;
     std::vector<vec_type> accel_, viscous_velocity_;
     std::vector<Mat<Scalar, Dim>> tensor_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
