@@ -1,0 +1,103 @@
+// Poiseuille flow between plates (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, section 4.2):
+// plates L = 1 mm apart, periodic in x, driven by a body force F = 2e-4 m/s^2, nu = 1e-6 m^2/s,
+// started from rest. Analytic series:
+//   u(y, t) = F y (L - y) / (2 nu) - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2).
+// WCSPH with Morris viscosity and no-slip walls (ghost velocities); artificial viscosity off.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/run.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace {
+
+constexpr double L = 1e-3, F = 2e-4, nu = 1e-6, rho0 = 1000;
+
+double analytic(double y, double t) {
+    double u = F * y * (L - y) / (2 * nu);
+    for (int n = 0; n < 200; ++n) {
+        const double k = 2 * n + 1;
+        u -= 4 * F * L * L / (nu * std::pow(std::numbers::pi, 3) * k * k * k) * std::sin(k * std::numbers::pi * y / L) *
+             std::exp(-k * k * std::numbers::pi * std::numbers::pi * nu * t / (L * L));
+    }
+    return u;
+}
+
+// Relative L2 error of the x-velocity of the fluid particles at the given times.
+std::vector<double> poiseuille_errors(int across, const std::vector<double>& times) {
+    using Solver = shoal::WCSPH<2>;
+    using V = shoal::Vec<double, 2>;
+    const double dx = L / across, length = 12 * dx;
+    Solver::Options o;
+    o.sph.dx = dx;
+    o.sph.rho0 = rho0;
+    o.sph.gravity = V(F, 0);
+    o.rheology.mu = nu * rho0;
+    o.max_velocity = F * L * L / (8 * nu);
+    o.alpha = 0;
+    o.delta = 0;
+    const shoal::Domain<2> domain{V(0, 0), V(length, 0), {shoal::Boundary::periodic, shoal::Boundary::open}};
+    Solver::state_type state;
+    shoal::add_fluid_block(state.particles, V(0, 0), V(length, L), dx, rho0);
+    // Plates: three layers below y = 0 and above y = L, across the periodic length.
+    shoal::add_wall_box(state.particles, V(-10 * dx, 0), V(length + 10 * dx, L), dx, 3, rho0, false);
+    {  // keep only the plate particles inside the periodic strip [0, length)
+        auto& p = state.particles;
+        std::vector<std::size_t> keep;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double x = p[shoal::field::position][i][0];
+            if (x >= 0 && x < length) keep.push_back(i);
+        }
+        Solver::particles_type kept(keep.size());
+        for (std::size_t k = 0; k < keep.size(); ++k) {
+            kept[shoal::field::position][k] = p[shoal::field::position][keep[k]];
+            kept[shoal::field::mass][k] = p[shoal::field::mass][keep[k]];
+            kept[shoal::field::density][k] = p[shoal::field::density][keep[k]];
+            kept[shoal::field::kind][k] = p[shoal::field::kind][keep[k]];
+        }
+        p = kept;
+    }
+    Solver solver(o, domain);
+    std::vector<double> errors;
+    for (double t : times) {
+        shoal::RunOptions ro;
+        ro.t_end = t;
+        ro.progress_every_s = 0;
+        shoal::run(solver, state, ro, [](const auto&) {});
+        double num = 0, den = 0;
+        const auto& p = state.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
+            const double y = p[shoal::field::position][i][1];
+            const double exact = analytic(y, state.time);
+            num += std::pow(p[shoal::field::velocity][i][0] - exact, 2);
+            den += exact * exact;
+        }
+        errors.push_back(std::sqrt(num / den));
+    }
+    return errors;
+}
+
+}  // namespace
+
+TEST_CASE("WCSPH Poiseuille flow matches the transient series and converges with resolution", "[validation][wcsph][poiseuille]") {
+    const std::vector<double> times = {0.05, 0.1, 0.2, 1.0};  // by t = 1 s the transient is down to exp(-pi^2) = 5e-5
+    std::vector<std::vector<double>> errors;
+    for (int across : {10, 20, 40}) {
+        errors.push_back(poiseuille_errors(across, times));
+        std::printf("Poiseuille, %d particles across: relative L2 error of u at t = 0.05, 0.1, 0.2, 1 s: "
+                    "%.2e %.2e %.2e %.2e (steady tolerance 2e-2 at 20+ across)\n",
+                    across, errors.back()[0], errors.back()[1], errors.back()[2], errors.back()[3]);
+    }
+    CHECK(errors[1].back() < 0.02);
+    CHECK(errors[2].back() < 0.02);
+    CHECK(errors[1].back() < errors[0].back());  // the error drops with resolution
+    CHECK(errors[2].back() < errors[1].back());
+    for (const auto& e : errors)
+        for (double v : e) CHECK(v < 0.1);  // transient profiles follow the series too
+}
