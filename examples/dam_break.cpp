@@ -2,6 +2,7 @@
 // 1 m x 2 m) collapses in a tank; writes OUT/front.csv (t,front_x,column_height), VTU snapshots
 // with a ParaView series, and the summary line. Exit codes: 2 bad input, 3 numerical failure.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -20,12 +21,24 @@
 namespace {
 
 struct Options {
-    std::string solver = "wcsph", kernel = "cubic", out = "dam_break_out";
+    std::string solver = "wcsph", kernel = "cubic", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
     double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
     int threads = 0;
 };
+
+// OUT/front.png: the front against Martin & Moyce, drawn by plot_dam_break.py (matplotlib).
+// A missing plotter is a warning: the CSV is the result, the picture a convenience.
+void plot_front(const Options& opt) {
+    char label[64];
+    std::snprintf(label, sizeof label, "%s, dx = %g m", opt.solver.c_str(), opt.dx);
+    const std::string cmd = "/usr/bin/python3 \"" SHOAL_PLOT_SCRIPT "\" \"" + opt.out + "/front.png\" " +
+                            std::to_string(opt.geometry.column_width) + " \"" + opt.data_dir + "\" \"" + opt.out + "=" +
+                            label + "\" > /dev/null";
+    if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "dam_break: warning: could not draw %s/front.png (needs python3-matplotlib)\n", opt.out.c_str());
+}
 
 template <class Solver>
 void configure(typename Solver::Options& o, const Options& opt) {
@@ -66,6 +79,7 @@ int simulate(const Options& opt) {
             next_vtu += opt.vtu_every;
         }
     });
+    plot_front(opt);
     std::fprintf(stderr, "%s\n", summary.line().c_str());
     return 0;
 }
@@ -94,6 +108,7 @@ int main(int argc, char** argv) {
         .number("output-every", opt.output_every, "seconds between front.csv rows", 1e-6, 1e4)
         .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
         .text("out", opt.out, "output folder")
+        .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024);
     try {
         if (!cli.parse(argc, argv)) return 0;
