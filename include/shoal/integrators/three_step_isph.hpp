@@ -53,14 +53,15 @@ namespace shoal {
 /// \tparam KernelT         kernel template (CubicSpline: the paper's)
 /// \tparam SearchT         neighbour-search template (CellList)
 /// \tparam Rheology        viscosity law (Newtonian)
-/// \tparam PressureSolver  EigenBiCGSTAB<> (assembled) or JacobiRelaxation (explicit)
+/// \tparam PressureSolver  EigenBiCGSTAB<Eigen::IncompleteLUT> (assembled; see eigen_solver.hpp for why ILUT),
+///                         EigenBiCGSTAB<> (Jacobi) or JacobiRelaxation (explicit)
 /// \tparam Viscous         StressDivergence (the paper's eq. 5) or MorrisViscosity
 /// \tparam Source          DensityInvariantSource (the paper's) or DivergenceFreeSource
 /// \tparam FreeSurface     DensityRatioSurface, PositionDivergenceSurface or NoFreeSurface
 /// \tparam Shifting        NoShifting (the paper's) or FickianShifting
 template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
           template <int, class> class SearchT = CellList, class Rheology = Newtonian,
-          class PressureSolver = EigenBiCGSTAB<>, class Viscous = StressDivergence,
+          class PressureSolver = EigenBiCGSTAB<Eigen::IncompleteLUT>, class Viscous = StressDivergence,
           class Source = DensityInvariantSource, class FreeSurface = DensityRatioSurface,
           class Shifting = NoShifting>
 class ThreeStepISPH {

@@ -4,9 +4,12 @@
 ///
 /// Why BiCGSTAB: the system is not symmetric. Fluid rows are the PPE Laplacian (symmetric only
 /// for equal masses), wall rows are the pressure-extrapolation condition of the wall model, so
-/// CG does not apply; BiCGSTAB converges on it. The default preconditioner is Jacobi (diagonal):
-/// cheap, parallel and adequate because the rows are diagonally dominant; `Eigen::IncompleteLUT`
-/// cuts iterations (by about 3x here) at the price of a serial factorisation every step.
+/// CG does not apply. Preconditioner: with Jacobi (diagonal, cheap and parallel) BiCGSTAB needs
+/// 50-170 iterations on a still tank and breaks down in the dam break (relative residual 18
+/// after 124 iterations at t = 0.1 s, dx = 0.05 m); with `Eigen::IncompleteLUT` it needs 2-4
+/// iterations and runs the dam break to wall impact, at the price of a serial factorisation
+/// every step. The ISPH solver therefore defaults to IncompleteLUT; this template's own
+/// default stays the diagonal one.
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
