@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include <shoal/integrators/three_step_isph.hpp>
@@ -17,6 +19,7 @@
 #include <shoal/kernels/wendland.hpp>
 #include <shoal/run.hpp>
 #include <shoal/scenes/dam_break.hpp>
+#include <shoal/scenes/probes.hpp>
 
 namespace {
 
@@ -26,7 +29,24 @@ struct Options {
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
     int threads = 0;
+    std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
+    double alpha = 0.02;        // WCSPH artificial viscosity
 };
+
+std::vector<double> parse_heights(const std::string& text, double tank_height) {
+    std::vector<double> heights;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        char* end = nullptr;
+        const double y = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !(y >= 0 && y <= tank_height))
+            throw shoal::invalid_argument("option --probe-heights: '" + item + "' is not a height in [0, " +
+                                          shoal::detail::to_text(tank_height) + "] m");
+        heights.push_back(y);
+    }
+    return heights;
+}
 
 // OUT/front.png: the front against Martin & Moyce, drawn by plot_dam_break.py (matplotlib).
 // A missing plotter is a warning: the CSV is the result, the picture a convenience.
@@ -45,7 +65,7 @@ void configure(typename Solver::Options& o, const Options& opt) {
     o.sph.dx = opt.dx;
     if constexpr (requires { o.max_velocity; }) {
         o.max_velocity = 2 * std::sqrt(9.81 * opt.geometry.column_height);  // shallow-water front speed
-        o.alpha = 0.1;
+        o.alpha = opt.alpha;
     }
 }
 
@@ -65,13 +85,20 @@ int simulate(const Options& opt) {
     if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
     run.validate();  // before anything is written
 
+    const std::vector<double> probes = parse_heights(opt.probe_heights, opt.geometry.tank_height);
     std::filesystem::create_directories(opt.out);
     shoal::CsvWriter front(std::filesystem::path(opt.out) / "front.csv", "t,front_x,column_height");
+    std::optional<shoal::CsvWriter> wall_pressure;
+    if (!probes.empty()) wall_pressure.emplace(std::filesystem::path(opt.out) / "wall_pressure.csv", "t,y,p");
+    const Kernel<2, double> kernel{};
     shoal::PvdSeries series(std::filesystem::path(opt.out) / "particles.pvd");
     double next_vtu = 0;
     const auto summary = shoal::run(solver, state, run, [&](const auto& s) {
         const auto f = shoal::measure_dam_break(s.particles, opt.dx);
         front.row(s.time, f.front_x, f.column_height);
+        for (double y : probes)
+            wall_pressure->row(s.time, y,
+                               shoal::probe_pressure(kernel, s.particles, so.sph.h(), shoal::Vec<double, 2>(opt.geometry.tank_length, y)));
         if (s.time >= next_vtu - 1e-9 || s.time >= opt.t_end - 1e-9) {
             const std::string name = "particles_" + std::to_string(series.size()) + ".vtu";
             shoal::write_vtu(std::filesystem::path(opt.out) / name, s.particles);
@@ -109,6 +136,8 @@ int main(int argc, char** argv) {
         .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
         .text("out", opt.out, "output folder")
         .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
+        .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024);
     try {
         if (!cli.parse(argc, argv)) return 0;
