@@ -61,7 +61,7 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
 
 /// \brief Pressure solver: assemble, then Eigen's BiCGSTAB with preconditioner `Precond`.
 /// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT)
-template <template <class> class Precond = Eigen::DiagonalPreconditioner>
+template <template <class...> class Precond = Eigen::DiagonalPreconditioner>
 struct EigenBiCGSTAB {
     static constexpr bool is_iterative_krylov = true;
     double tolerance = 1e-6;     ///< relative residual |b - A p| / |b|
