@@ -112,8 +112,9 @@ int run(const Options& o) {
     }
     std::printf("kernel=%s particles=%zu interior=%zu max_interior_density_error=%.4e rms_interior_density_error=%.4e\n",
                 o.kernel.c_str(), particles.size(), interior, max_err, interior ? std::sqrt(sum_sq / interior) : 0.0);
-    std::fprintf(stderr, "summary: particles=%zu threads=%d wall_s=%.4f particles_per_s=%.4g\n", particles.size(),
-                 shoal::max_threads(), seconds, static_cast<double>(particles.size()) / seconds);
+    // The drivers' summary line; one "step" here is one neighbour build + density evaluation.
+    std::fprintf(stderr, "summary: particles=%zu steps=1 sim_time=0 wall_s=%.4f particle_steps_per_s=%.4g threads=%d\n",
+                 particles.size(), seconds, static_cast<double>(particles.size()) / seconds, shoal::max_threads());
     return 0;
 }
 

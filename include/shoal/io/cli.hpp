@@ -28,8 +28,7 @@ public:
 
     /// \brief A real-valued option with default and closed valid range [lo, hi].
     CommandLine& number(std::string name, double& target, std::string help, double lo, double hi) {
-        add(name, help + " (default " + detail::to_text(target) + ", range [" + detail::to_text(lo) + ", " +
-                          detail::to_text(hi) + "])",
+        add(name, help + " (default " + brief(target) + ", range [" + brief(lo) + ", " + brief(hi) + "])",
             [name, &target, lo, hi](std::string_view text) {
                 target = parse_number(name, text);
                 if (!(target >= lo && target <= hi))
@@ -40,7 +39,7 @@ public:
     }
     /// \brief An optional real-valued option (absent: std::nullopt), range [lo, hi].
     CommandLine& optional_number(std::string name, std::optional<double>& target, std::string help, double lo, double hi) {
-        add(name, help + " (range [" + detail::to_text(lo) + ", " + detail::to_text(hi) + "])",
+        add(name, help + " (range [" + brief(lo) + ", " + brief(hi) + "])",
             [name, &target, lo, hi](std::string_view text) {
                 const double v = parse_number(name, text);
                 if (!(v >= lo && v <= hi))
@@ -121,6 +120,11 @@ public:
     }
 
 private:
+    static std::string brief(double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        return text;
+    }
     void add(const std::string& name, const std::string& help, std::function<void(std::string_view)> set) {
         options_[name] = std::move(set);
         help_.push_back("  --" + name + " VALUE\n      " + help);
