@@ -74,4 +74,8 @@ if(SHOAL_BUILD_EXAMPLES)
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/check_vtu_meshio.py
             $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/io_vtu)
   set_tests_properties(io_vtu_read_back_with_meshio PROPERTIES LABELS "io" ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME driver_dam_break_bad_options
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_bad_options.py
+            $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/driver_bad_options)
+  set_tests_properties(driver_dam_break_bad_options PROPERTIES LABELS "drivers")
 endif()

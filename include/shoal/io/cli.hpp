@@ -33,7 +33,7 @@ public:
                 target = parse_number(name, text);
                 if (!(target >= lo && target <= hi))
                     throw invalid_argument("option --" + name + ": " + std::string(text) + " is outside the valid range [" +
-                                           detail::to_text(lo) + ", " + detail::to_text(hi) + "]");
+                                           brief(lo) + ", " + brief(hi) + "]");
             });
         return *this;
     }
@@ -44,7 +44,7 @@ public:
                 const double v = parse_number(name, text);
                 if (!(v >= lo && v <= hi))
                     throw invalid_argument("option --" + name + ": " + std::string(text) + " is outside the valid range [" +
-                                           detail::to_text(lo) + ", " + detail::to_text(hi) + "]");
+                                           brief(lo) + ", " + brief(hi) + "]");
                 target = v;
             });
         return *this;
