@@ -1,14 +1,23 @@
 #pragma once
 /// \file
-/// \brief Umbrella header: everything in shoal.
+/// \brief Umbrella header: everything in shoal that is validated. The three-step ISPH solver
+/// (shoal/integrators/three_step_isph.hpp) is experimental and must be included explicitly.
 
 #include "shoal/version.hpp"
+#include "shoal/boundary/free_surface.hpp"
+#include "shoal/boundary/moving_boundary.hpp"
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/core/particles.hpp"
 #include "shoal/core/vec.hpp"
+#include "shoal/integrators/sph_common.hpp"
+#include "shoal/integrators/time_step.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/io/cli.hpp"
+#include "shoal/io/csv.hpp"
+#include "shoal/io/vtu.hpp"
 #include "shoal/kernels/concepts.hpp"
 #include "shoal/kernels/cubic_spline.hpp"
 #include "shoal/kernels/quintic_spline.hpp"
@@ -17,3 +26,9 @@
 #include "shoal/neighbours/cell_list.hpp"
 #include "shoal/neighbours/concepts.hpp"
 #include "shoal/operators/kernel_moments.hpp"
+#include "shoal/operators/viscosity.hpp"
+#include "shoal/rheology/newtonian.hpp"
+#include "shoal/run.hpp"
+#include "shoal/scenes/dam_break.hpp"
+#include "shoal/scenes/lattice.hpp"
+#include "shoal/scenes/probes.hpp"
