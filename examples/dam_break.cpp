@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024);
-    try {
+    return shoal::driver_main("dam_break", [&] {
         if (!cli.parse(argc, argv)) return 0;
         opt.geometry.validate();
         if (opt.threads > 0) shoal::set_threads(opt.threads);
@@ -147,14 +147,5 @@ int main(int argc, char** argv) {
         if (opt.kernel == "wendland-c2") return with_kernel<shoal::WendlandC2>(opt);
         if (opt.kernel == "wendland-c4") return with_kernel<shoal::WendlandC4>(opt);
         return with_kernel<shoal::QuinticSpline>(opt);
-    } catch (const shoal::invalid_argument& e) {
-        std::fprintf(stderr, "dam_break: %s\n", e.what());
-        return 2;
-    } catch (const shoal::numerical_failure& e) {
-        std::fprintf(stderr, "dam_break: %s\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "dam_break: %s\n", e.what());
-        return 3;
-    }
+    });
 }

@@ -2,16 +2,12 @@
 // finds neighbours with a cell list, and computes the SPH summation density
 // rho_i = sum_j m_j W_ij with a chosen kernel, reporting its error and the throughput.
 //
-//   summation_density [--kernel cubic|wendland-c2|wendland-c4|quintic] [--dx M] [--h-over-dx R]
-//                     [--width M] [--height M] [--jitter FRACTION] [--threads N]
+//   summation_density --help  lists the options with units, defaults and ranges.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
-#include <stdexcept>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include <shoal/shoal.hpp>
@@ -21,46 +17,8 @@ namespace {
 struct Options {
     std::string kernel = "cubic";
     double dx = 0.01, h_over_dx = 1.3, width = 1.0, height = 2.0, jitter = 0.05;
-    int threads = shoal::max_threads();
+    int threads = 0;
 };
-
-double to_number(std::string_view option, const char* text) {
-    char* end = nullptr;
-    const double v = std::strtod(text, &end);
-    if (end == text || *end != '\0') throw shoal::invalid_argument("option " + std::string(option) + ": '" + text + "' is not a number");
-    return v;
-}
-
-Options parse(int argc, char** argv) {
-    Options o;
-    for (int a = 1; a < argc; ++a) {
-        const std::string_view arg = argv[a];
-        if (arg == "--help") {
-            std::puts("usage: summation_density [--kernel cubic|wendland-c2|wendland-c4|quintic] [--dx M] [--h-over-dx R]\n"
-                      "                         [--width M] [--height M] [--jitter FRACTION] [--threads N]");
-            std::exit(0);
-        }
-        if (a + 1 >= argc) throw shoal::invalid_argument("option " + std::string(arg) + " needs a value");
-        const char* value = argv[++a];
-        if (arg == "--kernel") o.kernel = value;
-        else if (arg == "--dx") o.dx = to_number(arg, value);
-        else if (arg == "--h-over-dx") o.h_over_dx = to_number(arg, value);
-        else if (arg == "--width") o.width = to_number(arg, value);
-        else if (arg == "--height") o.height = to_number(arg, value);
-        else if (arg == "--jitter") o.jitter = to_number(arg, value);
-        else if (arg == "--threads") o.threads = static_cast<int>(to_number(arg, value));
-        else throw shoal::invalid_argument("unknown option " + std::string(arg) + " (see --help)");
-    }
-    shoal::require_positive("--dx", o.dx);
-    shoal::require_in_range("--h-over-dx", o.h_over_dx, 1.0, 2.5);
-    shoal::require_positive("--width", o.width);
-    shoal::require_positive("--height", o.height);
-    shoal::require_in_range("--jitter", o.jitter, 0.0, 0.5);
-    if (o.kernel != "cubic" && o.kernel != "wendland-c2" && o.kernel != "wendland-c4" && o.kernel != "quintic")
-        throw shoal::invalid_argument("option --kernel: '" + o.kernel + "' is invalid; valid: cubic, wendland-c2, wendland-c4, quintic");
-    shoal::set_threads(o.threads);
-    return o;
-}
 
 template <class Kernel>
 int run(const Options& o) {
@@ -121,17 +79,21 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
-        const Options o = parse(argc, argv);
+    Options o;
+    shoal::CommandLine cli("summation_density", "SPH summation density on a jittered water column, with its error and throughput.");
+    cli.choice("kernel", o.kernel, "smoothing kernel", {"cubic", "wendland-c2", "wendland-c4", "quintic"})
+        .number("dx", o.dx, "particle spacing, m", 1e-4, 1.0)
+        .number("h-over-dx", o.h_over_dx, "smoothing length / spacing", 1.0, 2.5)
+        .number("width", o.width, "column width, m", 1e-3, 1e3)
+        .number("height", o.height, "column height, m", 1e-3, 1e3)
+        .number("jitter", o.jitter, "random displacement, fraction of dx", 0.0, 0.5)
+        .integer("threads", o.threads, "OpenMP threads (0: all)", 0, 1024);
+    return shoal::driver_main("summation_density", [&] {
+        if (!cli.parse(argc, argv)) return 0;
+        if (o.threads > 0) shoal::set_threads(o.threads);
         if (o.kernel == "cubic") return run<shoal::CubicSpline<2>>(o);
         if (o.kernel == "wendland-c2") return run<shoal::WendlandC2<2>>(o);
         if (o.kernel == "wendland-c4") return run<shoal::WendlandC4<2>>(o);
         return run<shoal::QuinticSpline<2>>(o);
-    } catch (const shoal::invalid_argument& e) {
-        std::fprintf(stderr, "summation_density: %s\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "summation_density: %s\n", e.what());
-        return 3;
-    }
+    });
 }

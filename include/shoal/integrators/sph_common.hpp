@@ -159,9 +159,11 @@ bool is_fluid(const P& particles, std::size_t i) {
     return particles[field::kind][i] == ParticleKind::fluid;
 }
 
-/// \brief Refuses scenes the solvers cannot run: empty, no fluid, non-positive masses.
-template <class P>
-void check_scene(const P& particles) {
+/// \brief Refuses scenes the solvers cannot run: empty, no fluid, non-positive masses, positions
+/// that are not finite or lie outside the domain.
+template <class P, class DomainT>
+void check_scene(const P& particles, const DomainT& domain) {
+    domain.check_positions(particles[field::position]);
     if (particles.empty()) throw invalid_argument("shoal: the scene has no particles; valid: at least one fluid particle");
     const auto m = particles[field::mass];
     std::size_t fluid = 0;

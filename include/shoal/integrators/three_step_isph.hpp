@@ -192,8 +192,7 @@ public:
     /// \brief Computes the summation density and classifies particles; called by the first step.
     void initialise(state_type& state) {
         auto& p = state.particles;
-        detail::check_scene(p);
-        hood_.domain().check_positions(p[field::position]);
+        detail::check_scene(p, hood_.domain());
         resize_scratch(p.size());
         hood_.update(p[field::position]);
         hood_.summation_density(p[field::mass], p[field::density]);

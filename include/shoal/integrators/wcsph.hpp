@@ -178,8 +178,7 @@ public:
 
     void initialise(state_type& state) {
         auto& p = state.particles;
-        detail::check_scene(p);
-        hood_.domain().check_positions(p[field::position]);
+        detail::check_scene(p, hood_.domain());
         const std::size_t n = p.size();
         is_fluid_.assign(n, 0);
         for (std::size_t i = 0; i < n; ++i) is_fluid_[i] = detail::is_fluid(p, i);

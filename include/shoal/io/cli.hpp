@@ -145,4 +145,20 @@ private:
     std::vector<std::string> help_;
 };
 
+/// \brief Runs a driver body and maps shoal's exceptions to the drivers' exit codes: 2 for bad
+/// input (`invalid_argument`, the run never started), 3 for a numerical failure or any other
+/// error; the message goes to stderr prefixed with the program name.
+template <class Body>
+int driver_main(const char* program, Body&& body) {
+    try {
+        return body();
+    } catch (const invalid_argument& e) {
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
+        return 3;
+    }
+}
+
 }  // namespace shoal
