@@ -24,7 +24,7 @@
 namespace {
 
 struct Options {
-    std::string solver = "wcsph", kernel = "cubic", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
+    std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
     double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
@@ -115,7 +115,12 @@ template <template <int, class> class Kernel>
 int with_kernel(const Options& opt) {
     if (opt.solver == "wcsph") return simulate<Kernel, shoal::WCSPH<2, double, Kernel>>(opt);
     std::fprintf(stderr, "dam_break: warning: the ISPH solver is experimental and not yet validated\n");
-    return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
+    if (opt.ppe_operator == "morris") return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
+    // The consistent operator (no Dirichlet layer; flags kept for the output) with the stabilised source.
+    return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel, shoal::CellList, shoal::Newtonian,
+                                                 shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>, shoal::StressDivergence,
+                                                 shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting,
+                                                 shoal::ConsistentLaplacian>>(opt);
 }
 
 }  // namespace
@@ -124,6 +129,9 @@ int main(int argc, char** argv) {
     Options opt;
     shoal::CommandLine cli("dam_break", "2D dam break (Martin & Moyce 1952 geometry by default: column a x 2a).");
     cli.choice("solver", opt.solver, "time integration scheme", {"isph", "wcsph"})
+        .choice("ppe-operator", opt.ppe_operator,
+                "ISPH pressure operator: consistent (div of the pressure gradient) or morris (the paper's, P = 0 on the flagged surface)",
+                {"consistent", "morris"})
         .choice("kernel", opt.kernel, "smoothing kernel", {"cubic", "wendland-c2", "wendland-c4", "quintic"})
         .number("dx", opt.dx, "particle spacing, m", 1e-4, 1.0)
         .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e4)

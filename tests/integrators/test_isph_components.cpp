@@ -16,12 +16,12 @@ using V = shoal::Vec<double, 2>;
 namespace {
 
 template <class Solver>
-typename Solver::state_type still_tank(const typename Solver::Options& o, double width, double depth) {
+typename Solver::state_type still_tank(const typename Solver::Options& o, double width, double depth, double freeboard = 0) {
     typename Solver::state_type state;
     const double dx = o.sph.dx;
     const double mass = shoal::lattice_mass<shoal::CubicSpline<2>>(dx, o.sph.h(), o.sph.rho0);
     shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0, 0, mass);
-    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth), dx, 3, o.sph.rho0, true, mass);
+    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + freeboard), dx, 3, o.sph.rho0, true, mass);
     return state;
 }
 
@@ -103,4 +103,55 @@ TEST_CASE("a fixed dt above the stability limits is refused unless forced", "[is
     CHECK(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big, .force = true}, limits) == too_big);
     CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{}, limits) == limits.smallest());
     CHECK_THROWS_AS(shoal::choose_time_step(shoal::FixedTimeStep{.dt = -1}, limits), shoal::invalid_argument);
+}
+
+namespace {
+
+struct ProjectionErrors {
+    double pressure;  // max |P - rho g (H - y)| / (rho g H) deeper than 0.1 H
+    double speed;     // max |v| / sqrt(g H) over the fluid
+};
+
+// One step of size dt from rest on a 20-deep still tank: how close the projection comes to the
+// hydrostatic state (P = rho g (H - y), v = 0) in a single solve.
+template <class Solver>
+ProjectionErrors one_projection_from_rest(typename Solver::Options o, double dt) {
+    o.sph.dx = 0.02;
+    const double depth = 0.4, g = 9.81, rho0 = o.sph.rho0;
+    auto state = still_tank<Solver>(o, 0.4, depth, /*freeboard=*/0.1);  // walls above the water line
+    Solver solver(o);
+    solver.step(state, dt);
+    ProjectionErrors e{0, 0};
+    const auto& p = state.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
+        const double y = p[shoal::field::position][i][1];
+        e.speed = std::max(e.speed, p[shoal::field::velocity][i].norm() / std::sqrt(g * depth));
+        if (depth - y > 0.1 * depth)
+            e.pressure = std::max(e.pressure, std::abs(p[shoal::field::pressure][i] - rho0 * g * (depth - y)) / (rho0 * g * depth));
+    }
+    return e;
+}
+
+}  // namespace
+
+// The consistent PPE operator (the divergence of the symmetric gradient) with the stabilised
+// source: one solve from rest lands on the hydrostatic state, free surface included. The
+// paper's Morris operator with P = 0 on the flagged layer is printed for comparison: its top
+// layer gets about half the support it needs (see docs/isph_status.md). This is one projection,
+// not a settled tank: the settled-tank validation is not met yet.
+TEST_CASE("ISPH with the consistent Laplacian: one projection from rest is hydrostatic", "[isph]") {
+    using Consistent = shoal::ThreeStepISPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::Newtonian,
+                                            shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>, shoal::StressDivergence,
+                                            shoal::StabilisedSource, shoal::NoFreeSurface, shoal::NoShifting,
+                                            shoal::ConsistentLaplacian>;
+    Consistent::Options o;
+    o.laplacian.morris_blend = 0.0;
+    const auto consistent = one_projection_from_rest<Consistent>(o, 1e-3);
+    const auto paper = one_projection_from_rest<shoal::ThreeStepISPH<2>>({}, 1e-3);
+    std::printf("one projection from rest (20 deep, dt = 1e-3 s): consistent operator: pressure error %.3e rho g H "
+                "(tol 1e-2), speed %.3e sqrt(gH) (tol 1e-3); paper's Morris operator: %.3e, %.3e\n",
+                consistent.pressure, consistent.speed, paper.pressure, paper.speed);
+    CHECK(consistent.pressure < 1e-2);
+    CHECK(consistent.speed < 1e-3);
 }

@@ -21,6 +21,7 @@
 /// system, tied to the fluid by the pressure condition of Adami et al. (2012) (see WallState).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -43,6 +44,7 @@
 #include "shoal/operators/viscosity.hpp"
 #include "shoal/pressure/concepts.hpp"
 #include "shoal/pressure/eigen_solver.hpp"
+#include "shoal/pressure/laplacian.hpp"
 #include "shoal/pressure/source.hpp"
 #include "shoal/rheology/newtonian.hpp"
 
@@ -59,11 +61,12 @@ namespace shoal {
 /// \tparam Source          DensityInvariantSource (the paper's) or DivergenceFreeSource
 /// \tparam FreeSurface     DensityRatioSurface, PositionDivergenceSurface or NoFreeSurface
 /// \tparam Shifting        NoShifting (the paper's) or FickianShifting
+/// \tparam Laplacian       MorrisLaplacian (the paper's) or ConsistentLaplacian
 template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
           template <int, class> class SearchT = CellList, class Rheology = Newtonian,
           class PressureSolver = EigenBiCGSTAB<Eigen::IncompleteLUT>, class Viscous = StressDivergence,
           class Source = DensityInvariantSource, class FreeSurface = DensityRatioSurface,
-          class Shifting = NoShifting>
+          class Shifting = NoShifting, class Laplacian = MorrisLaplacian>
 class ThreeStepISPH {
 public:
     using kernel_type = KernelT<Dim, Scalar>;
@@ -85,13 +88,16 @@ public:
         Source source{};
         FreeSurface free_surface{};
         Shifting shifting{};
+        Laplacian laplacian{};
         double cfl = 0.2;  ///< C in dt <= C h / |V|max
         void validate() const {
             sph.validate();
             rheology.validate();
             pressure.validate();
+            source.validate();
             free_surface.validate();
             shifting.validate();
+            laplacian.validate();
             require_in_range("cfl", cfl, 1e-6, 1.0);
         }
     };
@@ -162,8 +168,9 @@ public:
         // The walls' share of rho* is taken at r(t): the wall rows of the pressure system already
         // carry the wall-normal motion (Neumann data), so the source must not count it again.
         wall_density_part(p, wall_part_now_);
-        for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
+        if constexpr (!Laplacian::consistent)
+            for (std::size_t i = 0; i < n; ++i)
+                if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
@@ -207,6 +214,7 @@ private:
         accel_.assign(n, vec_type::Zero());
         viscous_velocity_.assign(n, vec_type::Zero());
         divergence_.assign(n, Scalar(0));
+        kernel_sum_.assign(n, vec_type::Zero());
         unknown_of_.assign(n, -1);
         wall_released_.assign(n, 0);
         walls_.resize(n);
@@ -289,11 +297,19 @@ private:
         const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
 
         if constexpr (Source::needs_velocity_divergence) {
+            // MorrisLaplacian: a wall enters div V** with u_w(t) + g dt, because the wall rows'
+            // Neumann data rho (g - a_w).n already remove the normal velocity that the body force
+            // gave the fluid in this step; the source must see only the fluid's motion relative to
+            // the wall at time t. ConsistentLaplacian: the correction itself is differentiated, so
+            // walls enter with their own velocity and the wall rows only extend the pressure.
+            const auto v_then = p[field::velocity_old];
+            const vec_type gravity_dt = Laplacian::consistent ? vec_type::Zero() : vec_type(dt * options_.sph.gravity);
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 if (!is_fluid_[i]) return;
                 Scalar div = 0;
                 hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
-                    div -= m[j] * (v[i] - v[j]).dot(g);
+                    const vec_type vj = is_fluid_[j] ? v[j] : Laplacian::consistent ? v[j] : vec_type(v_then[j] + gravity_dt);
+                    div -= m[j] * (v[i] - vj).dot(g);
                 });
                 divergence_[i] = div / rho_force_[i];
             });
@@ -305,11 +321,24 @@ private:
         for (std::size_t i = 0; i < n; ++i) wall_released_[i] = 0;
         const auto kernel = hood_.kernel();
         const Scalar h = hood_.h();
+        if constexpr (Laplacian::consistent) {
+            // s_i = sum_j m_j grad W_ij, so that G_i = P_i s_i / rho_i^2 + sum_k P_k m_k grad W_ik / rho_k^2.
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                vec_type sum = vec_type::Zero();
+                if (is_fluid_[i])
+                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) { sum += m[j] * g; });
+                kernel_sum_[i] = sum;
+            });
+        }
         vector_x b, x;
         for (int round = 0;; ++round) {
             particle_of_.clear();
             for (std::size_t i = 0; i < n; ++i) {
-                const bool unknown = is_fluid_[i] ? !surface[i] : (walls_.weight_sum[i] > Scalar(0) && !wall_released_[i]);
+                // Morris: P = 0 (Dirichlet) on the flagged surface. Consistent: every fluid
+                // particle is an unknown; the empty side of a truncated support acts as P = 0
+                // through the symmetric gradient, and the flags only steer shifting and output.
+                const bool dirichlet = !Laplacian::consistent && surface[i];
+                const bool unknown = is_fluid_[i] ? !dirichlet : (walls_.weight_sum[i] > Scalar(0) && !wall_released_[i]);
                 unknown_of_[i] = unknown ? static_cast<std::ptrdiff_t>(particle_of_.size()) : -1;
                 if (unknown) particle_of_.push_back(i);
             }
@@ -325,6 +354,12 @@ private:
             // Row k: fluid -> -(PPE Laplacian); wall -> P_w - sum_f (W_wf / sum W) P_f.
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
+                if constexpr (Laplacian::consistent) {
+                    if (is_fluid_[i]) {
+                        consistent_row(p, i, emit);
+                        return;
+                    }
+                }
                 if (is_fluid_[i]) {
                     Scalar diag = 0;
                     hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
@@ -365,6 +400,55 @@ private:
             P[i] = unknown_of_[i] >= 0 ? x[static_cast<Eigen::Index>(unknown_of_[i])] : Scalar(0);
     }
 
+    // Row of -div(G) at fluid particle i (ConsistentLaplacian), G_j = 0 on walls; entries on
+    // the same column are merged before they are emitted (a per-thread dense accumulator).
+    template <class Emit>
+    void consistent_row(const particles_type& p, std::size_t i, Emit&& emit) const {
+        thread_local std::vector<Scalar> acc;
+        thread_local std::vector<std::size_t> touched;
+        const std::size_t n = p.size();
+        if (acc.size() < n) acc.assign(n, Scalar(0));
+        touched.clear();
+        const auto m = p[field::mass];
+        auto add = [&](std::size_t col, Scalar value) {
+            if (unknown_of_[col] < 0) return;  // known pressure (free surface, released wall): P = 0
+            if (acc[col] == Scalar(0)) touched.push_back(col);
+            acc[col] += value;
+            if (acc[col] == Scalar(0)) acc[col] = std::numeric_limits<Scalar>::min();  // keep it listed
+        };
+        const auto lambda = static_cast<Scalar>(options_.laplacian.morris_blend);
+        if (lambda > Scalar(0)) {
+            const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
+            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
+                const Scalar rs = rho_force_[i] + rho_force_[j];
+                const Scalar a = -lambda * Scalar(8) * m[j] / (rs * rs) * rij.dot(g) / (r * r + eta_sq);
+                add(i, a);
+                add(j, -a);
+            });
+        }
+        const Scalar inv_rho_i = (Scalar(1) - lambda) / rho_force_[i];
+        const vec_type& s_i = kernel_sum_[i];
+        // (1/rho_i) s_i . G_i
+        add(i, inv_rho_i * s_i.squaredNorm() / (rho_force_[i] * rho_force_[i]));
+        hood_.for_each_neighbour(i, [&](std::size_t k, const vec_type&, Scalar, const vec_type& g) {
+            add(k, inv_rho_i * m[k] * s_i.dot(g) / (rho_force_[k] * rho_force_[k]));
+        });
+        // -(1/rho_i) sum_j m_j grad W_ij . G_j over moving (fluid) neighbours j
+        hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& gij) {
+            if (!is_fluid_[j]) return;
+            const vec_type w = inv_rho_i * m[j] * gij;
+            add(j, -w.dot(kernel_sum_[j]) / (rho_force_[j] * rho_force_[j]));
+            hood_.for_each_neighbour(j, [&](std::size_t k, const vec_type&, Scalar, const vec_type& gjk) {
+                add(k, -m[k] * w.dot(gjk) / (rho_force_[k] * rho_force_[k]));
+            });
+        });
+        std::sort(touched.begin(), touched.end());
+        for (std::size_t col : touched) {
+            emit(static_cast<std::size_t>(unknown_of_[col]), acc[col]);
+            acc[col] = Scalar(0);
+        }
+    }
+
     void shift_particles(particles_type& p, Scalar dt) {
         auto x = p[field::position];
         const auto v = p[field::velocity_old];
@@ -394,7 +478,7 @@ private:
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
     std::vector<Scalar> rho_force_, divergence_, wall_part_, wall_part_now_;
-    std::vector<vec_type> accel_, viscous_velocity_;
+    std::vector<vec_type> accel_, viscous_velocity_, kernel_sum_;
     std::vector<Mat<Scalar, Dim>> tensor_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
     std::vector<unsigned char> wall_released_;
