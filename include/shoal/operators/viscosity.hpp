@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "shoal/core/vec.hpp"
+#include "shoal/operators/velocity_gradient.hpp"
 
 namespace shoal {
 
@@ -47,9 +48,12 @@ struct MorrisViscosity {
 /// with \f$ \tau = 2\mu_{eff}(\dot\gamma) D \f$, \f$ D = (\nabla v + \nabla v^T)/2 \f$,
 /// \f$ \dot\gamma = \sqrt{2 D:D} \f$ and the SPH gradient
 /// \f$ \nabla v_i = \sum_j (m_j/\rho_j)(v_j - v_i)\otimes\nabla_i W_{ij} \f$ (Shao & Lo 2003).
-/// The path non-Newtonian laws take: mu depends on the local shear rate.
-struct StressDivergence {
+/// The path non-Newtonian laws take: mu depends on the local shear rate. `Correction` selects
+/// the velocity-gradient correction (velocity_gradient.hpp).
+template <class Correction = NoGradientCorrection>
+struct BasicStressDivergence {
     static constexpr const char* name = "stress-divergence";
+    Correction correction{};
 
     template <class Hood, class S, int Dim, class MuOf, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
@@ -63,13 +67,8 @@ struct StressDivergence {
                 tau[i] = M::Zero();
                 return;
             }
-            M grad = M::Zero();
-            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>&, S, const Vec<S, Dim>& g) {
-                if (!takes_part(j)) return;
-                grad += (mass[j] / rho[j]) * (v[j] - v[i]) * g.transpose();
-            });
-            const M D = S(0.5) * (grad + grad.transpose());
-            const S gamma_dot = std::sqrt(S(2) * (D.array() * D.array()).sum());
+            const M D = strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, takes_part, correction));
+            const S gamma_dot = shear_rate(D);
             tau[i] = S(2) * mu_of(i, gamma_dot) * D;
         });
         Hood::parallel_for(n, [&](std::size_t i) {
@@ -84,5 +83,8 @@ struct StressDivergence {
         });
     }
 };
+
+/// \brief The paper's operator: plain SPH velocity gradient.
+using StressDivergence = BasicStressDivergence<NoGradientCorrection>;
 
 }  // namespace shoal
