@@ -18,6 +18,7 @@ cases = [  # (arguments, text the message must contain)
     (["--t-end", "nan"], "--t-end"),
     (["--dt", "0"], "--dt"),
     (["--solver", "sph"], "--solver"),
+    (["--ppe-operator", "jacobi"], "--ppe-operator"),
     (["--kernel", "gauss"], "--kernel"),
     (["--column-width", "0"], "--column-width"),
     (["--column-width", "5"], "column_width"),    # wider than the 4 m tank
