@@ -116,11 +116,8 @@ int with_kernel(const Options& opt) {
     if (opt.solver == "wcsph") return simulate<Kernel, shoal::WCSPH<2, double, Kernel>>(opt);
     std::fprintf(stderr, "dam_break: warning: the ISPH solver is experimental and not yet validated\n");
     if (opt.ppe_operator == "morris") return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
-    // The consistent operator (no Dirichlet layer; flags kept for the output) with the stabilised source.
-    return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel, shoal::CellList, shoal::Newtonian,
-                                                 shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>, shoal::StressDivergence,
-                                                 shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting,
-                                                 shoal::ConsistentLaplacian>>(opt);
+    // The consistent operator near the free surface (Morris elsewhere) with the stabilised source.
+    return simulate<Kernel, shoal::ConsistentISPH<2, double, Kernel>>(opt);
 }
 
 }  // namespace

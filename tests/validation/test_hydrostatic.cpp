@@ -1,13 +1,13 @@
 // Hydrostatic tank (2D, 40 particles deep): after settling, pressure against rho g (H - y)
 // within 2 % of rho g H away from the surface, maximum speed below 1e-3 sqrt(g H), and no
-// fluid particle inside a wall. WCSPH only for now: the ISPH scheme does not settle yet (see
-// docs/isph_status.md), so no ISPH case is claimed here.
+// fluid particle inside a wall; for WCSPH and for ISPH (the ConsistentISPH composition).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/scenes/lattice.hpp"
 
@@ -15,27 +15,48 @@ namespace {
 using V = shoal::Vec<double, 2>;
 
 struct HydrostaticErrors {
-    double pressure;      // max |P - rho g (H - y)| / (rho g H), deeper than 0.1 H
-    double speed;         // max |v| / sqrt(g H)
+    double pressure;      // max |P - rho g (H - y)| / (rho g H), deeper than 0.1 H, at t_end
+    double speed;         // max |v| / sqrt(g H) at t_end
+    double late_speed;    // max |v| / sqrt(g H) over the samples in the last quarter of the run
     double penetration;   // how far the deepest fluid particle is inside a wall (<= 0: none), m
 };
 
+// `fixed_dt` <= 0: adaptive. ISPH masses come from the lattice (lattice_mass), so that the
+// interior summation density is rho0 exactly; WCSPH keeps rho0 dx^2.
 template <class Solver>
-HydrostaticErrors settle(typename Solver::Options o, double width, double depth, double t_end) {
+HydrostaticErrors settle(typename Solver::Options o, double width, double depth, double t_end, double fixed_dt = 0) {
     typename Solver::state_type state;
     const double dx = o.sph.dx;
-    shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0);
-    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + 0.1), dx, 3, o.sph.rho0);
+    using K = typename Solver::kernel_type;
+    constexpr bool incompressible = !requires(Solver& s, typename Solver::state_type& st) { s.set_hydrostatic(st, 1.0); };
+    const double mass = incompressible ? shoal::lattice_mass<K>(dx, o.sph.h(), o.sph.rho0) : 0.0;
+    const int layers = incompressible ? shoal::wall_layers_for<K>(o.sph.h_over_dx) : 3;
+    shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0, 0, mass);
+    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + 0.1), dx, layers, o.sph.rho0, true, mass);
     Solver solver(o);
-    solver.set_hydrostatic(state, depth);
-    while (state.time < t_end) solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state)));
+    if constexpr (!incompressible) solver.set_hydrostatic(state, depth);
     const double g = 9.81, rho0 = o.sph.rho0;
-    HydrostaticErrors e{0, 0, -1};
+    HydrostaticErrors e{0, 0, 0, -1};
     const auto& p = state.particles;
+    auto max_speed = [&] {
+        double s = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (p[shoal::field::kind][i] == shoal::ParticleKind::fluid) s = std::max(s, p[shoal::field::velocity][i].norm());
+        return s / std::sqrt(g * depth);
+    };
+    double next_sample = 0.75 * t_end;
+    while (state.time < t_end - 1e-12) {
+        const double dt = fixed_dt > 0 ? fixed_dt : shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
+        solver.step(state, dt);
+        if (state.time >= next_sample) {
+            e.late_speed = std::max(e.late_speed, max_speed());
+            next_sample += 0.05 * t_end;
+        }
+    }
+    e.speed = max_speed();
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
         const V x = p[shoal::field::position][i];
-        e.speed = std::max(e.speed, p[shoal::field::velocity][i].norm() / std::sqrt(g * depth));
         e.penetration = std::max({e.penetration, -x[0], x[0] - width, -x[1]});
         if (depth - x[1] < 0.1 * depth) continue;
         e.pressure = std::max(e.pressure, std::abs(p[shoal::field::pressure][i] - rho0 * g * (depth - x[1])) / (rho0 * g * depth));
@@ -75,4 +96,28 @@ TEST_CASE("WCSPH hydrostatic tank: pressure is rho g (H - y) and no particle ent
 // about 3e-3 sqrt(gH) by t = 1.5 s. Kept visible, allowed to fail, until it is fixed.
 TEST_CASE("WCSPH hydrostatic tank: speed below 1e-3 sqrt(gH) (target not yet met)", "[validation][wcsph][!mayfail]") {
     CHECK(wcsph_tank().speed < 1e-3);
+}
+
+// ISPH: 0.4 m x 0.4 m, dx = 0.01 m (40 deep), fixed dt = 2e-3 s, 2 s, water viscosity.
+const HydrostaticErrors& isph_tank() {
+    static const HydrostaticErrors errors = [] {
+        using Solver = shoal::ConsistentISPH<2>;
+        Solver::Options o;
+        o.sph.dx = 0.01;
+        const double t_end = 2.0, dt = 2e-3;  // fixed: at rest the adaptive step is the body-force limit, 9e-3 s
+        const auto e = settle<Solver>(o, 0.4, 0.4, t_end, dt);
+        std::printf("ISPH (consistent operator near the surface, quintic) hydrostatic, 40 deep, dt = %g s, t = %.1f s: "
+                    "max pressure error %.3e rho g H (tol 2e-2), max speed %.3e sqrt(gH) at t_end and %.3e over the last "
+                    "0.5 s (target 1e-3), deepest wall penetration %.3e m (tol 0)\n",
+                    dt, t_end, e.pressure, e.speed, e.late_speed, e.penetration);
+        return e;
+    }();
+    return errors;
+}
+
+TEST_CASE("ISPH hydrostatic tank: pressure is rho g (H - y), the tank stays still, no particle enters a wall", "[validation][isph]") {
+    const auto& e = isph_tank();
+    CHECK(e.pressure < 0.02);
+    CHECK(e.late_speed < 1e-3);
+    CHECK(e.penetration <= 0.0);
 }

@@ -2,10 +2,11 @@
 /// \file
 /// \brief The paper's three-step incompressible SPH (eqs. 4-9), composed from policies.
 ///
-/// EXPERIMENTAL (v0.1): the step below runs, and its free-surface flagging, PPE assembly and
-/// moving walls are tested, but the scheme is not yet validated: a still tank does not settle
-/// (velocity noise about 0.1 m/s near the free surface with every source and solver variant
-/// tried; see docs/isph_status.md). Do not use its results yet.
+/// Status (v0.1): the `ConsistentISPH` composition (end of this file) holds a 40-deep still
+/// tank at hydrostatic pressure (tests/validation/test_hydrostatic.cpp); the paper's own
+/// composition (Morris Laplacian, density-invariant source, P = 0 on flagged particles) does
+/// not settle, and neither does any composition with the cubic spline on a square starting
+/// lattice. See docs/isph_status.md for the measurements.
 ///
 /// Per step of size dt (Shao & Lo 2003, Adv. Water Resour. 26; the seed paper's eqs. 4-9):
 /// 1. \f$ V^* = V + g\,\Delta t \f$;
@@ -40,6 +41,7 @@
 #include "shoal/integrators/sph_common.hpp"
 #include "shoal/integrators/time_step.hpp"
 #include "shoal/kernels/cubic_spline.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/neighbours/cell_list.hpp"
 #include "shoal/operators/viscosity.hpp"
 #include "shoal/pressure/concepts.hpp"
@@ -217,6 +219,7 @@ private:
         kernel_sum_.assign(n, vec_type::Zero());
         unknown_of_.assign(n, -1);
         wall_released_.assign(n, 0);
+        consistent_rows_.assign(n, 0);
         walls_.resize(n);
     }
 
@@ -296,6 +299,21 @@ private:
         const Scalar rho0 = options_.sph.rho0;
         const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
 
+        // Which fluid rows use the consistent operator: all of them, or (only_near_surface) the
+        // flagged particles and those with a flagged neighbour; the rest use Morris's.
+        for (std::size_t i = 0; i < n; ++i) consistent_rows_[i] = 0;
+        if constexpr (Laplacian::consistent) {
+            const bool band_only = options_.laplacian.only_near_surface;
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                if (!is_fluid_[i]) return;
+                bool near = !band_only || surface[i] != 0;
+                if (!near)
+                    hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                        if (surface[j]) near = true;
+                    });
+                consistent_rows_[i] = near;
+            });
+        }
         if constexpr (Source::needs_velocity_divergence) {
             // MorrisLaplacian: a wall enters div V** with u_w(t) + g dt, because the wall rows'
             // Neumann data rho (g - a_w).n already remove the normal velocity that the body force
@@ -303,12 +321,13 @@ private:
             // the wall at time t. ConsistentLaplacian: the correction itself is differentiated, so
             // walls enter with their own velocity and the wall rows only extend the pressure.
             const auto v_then = p[field::velocity_old];
-            const vec_type gravity_dt = Laplacian::consistent ? vec_type::Zero() : vec_type(dt * options_.sph.gravity);
+            const vec_type gravity_dt = dt * options_.sph.gravity;
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 if (!is_fluid_[i]) return;
                 Scalar div = 0;
+                const bool consistent = consistent_rows_[i] != 0;
                 hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
-                    const vec_type vj = is_fluid_[j] ? v[j] : Laplacian::consistent ? v[j] : vec_type(v_then[j] + gravity_dt);
+                    const vec_type vj = is_fluid_[j] || consistent ? v[j] : vec_type(v_then[j] + gravity_dt);
                     div -= m[j] * (v[i] - vj).dot(g);
                 });
                 divergence_[i] = div / rho_force_[i];
@@ -355,7 +374,7 @@ private:
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
                 if constexpr (Laplacian::consistent) {
-                    if (is_fluid_[i]) {
+                    if (consistent_rows_[i]) {
                         consistent_row(p, i, emit);
                         return;
                     }
@@ -388,7 +407,7 @@ private:
             bool released = false;
             for (std::size_t k = 0; k < nu; ++k) {
                 const std::size_t i = particle_of_[k];
-                if (!is_fluid_[i] && x[static_cast<Eigen::Index>(k)] < Scalar(0)) {
+                if (!Laplacian::consistent && !is_fluid_[i] && x[static_cast<Eigen::Index>(k)] < Scalar(0)) {
                     wall_released_[i] = 1;
                     released = true;
                 }
@@ -481,8 +500,17 @@ private:
     std::vector<vec_type> accel_, viscous_velocity_, kernel_sum_;
     std::vector<Mat<Scalar, Dim>> tensor_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
-    std::vector<unsigned char> wall_released_;
+    std::vector<unsigned char> wall_released_, consistent_rows_;
     std::vector<std::size_t> particle_of_;
 };
+
+/// \brief The composition validated on the still tank (docs/isph_status.md): the consistent
+/// operator near the free surface with Morris's elsewhere, the stabilised source, density-ratio
+/// surface flags, and the quintic spline (with the cubic spline the square starting lattice
+/// collapses under load within about 0.5 s; see the status page).
+template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
+          class Viscous = StressDivergence>
+using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<Eigen::IncompleteLUT>, Viscous,
+                                     StabilisedSource, DensityRatioSurface, NoShifting, ConsistentLaplacian>;
 
 }  // namespace shoal

@@ -31,7 +31,11 @@ struct ConsistentLaplacian {
     static constexpr const char* name = "consistent";
     /// Weight lambda of the compact Morris operator blended in, (1 - lambda) D(G) + lambda L_Morris:
     /// D(G) does not see particle-scale (odd-even) modes, which otherwise grow unchecked.
-    double morris_blend = 0.1;
+    double morris_blend = 0.0;
+    /// Use the consistent rows only on flagged free-surface particles and their neighbours (where
+    /// Morris's operator fails); elsewhere Morris's compact rows, which see the odd-even pressure
+    /// modes that the consistent operator does not (those grow in a still tank otherwise).
+    bool only_near_surface = true;
     void validate() const { require_in_range("laplacian morris_blend", morris_blend, 0.0, 1.0); }
 };
 
