@@ -1,5 +1,6 @@
 // Dam break (Martin & Moyce 1952: column a x 2a, here a = 1 m, tank 4a): surge front against
-// their Table 2, T = t sqrt(2g/a), Z = x_front / a, for T <= 3. WCSPH at a/dx = 20.
+// their Table 2, T = t sqrt(2g/a), Z = x_front / a, for T <= 3, and against Koshizuka & Oka's
+// experiment (same scaling). WCSPH and ISPH at a/dx = 20.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
@@ -44,52 +46,74 @@ struct DamBreakRun {
     std::vector<Point> front;  // simulated (T, Z)
     bool front_monotone = true;
     std::size_t fluid_lost = 0;
-    double max_error = 0;  // max |Z_sim - Z_exp| / Z_exp over T <= 3
+    double max_error = 0;     // max |Z_sim - Z_exp| / Z_exp over T <= 3, Martin & Moyce
+    double max_error_ko = 0;  // the same against Koshizuka & Oka's experiment
 };
+
+// Front error against one experimental table, T <= 3, printed row by row.
+double front_error(const std::vector<Point>& front, const char* table, const char* label) {
+    double worst = 0;
+    std::printf("%s: front Z against %s (T <= 3)\n", label, table);
+    for (const Point& e : read_front_table(std::string(SHOAL_VALIDATION_DATA_DIR "/") + table)) {
+        if (e.T > 3.0 || e.T <= 0.0) continue;
+        auto hi = std::lower_bound(front.begin(), front.end(), e.T, [](const Point& p, double T) { return p.T < T; });
+        if (hi == front.begin() || hi == front.end()) continue;
+        const auto lo = hi - 1;
+        const double Z = lo->Z + (hi->Z - lo->Z) * (e.T - lo->T) / (hi->T - lo->T);
+        const double err = (Z - e.Z) / e.Z;
+        worst = std::max(worst, std::abs(err));
+        std::printf("  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  error %+.1f %%\n", e.T, e.Z, Z, 100 * err);
+    }
+    std::printf("  max |error| = %.1f %%\n", 100 * worst);
+    return worst;
+}
+
+// Martin & Moyce's geometry (a = 1 m, column a x 2a, tank 4a x 3a) at a/dx = 20, to T = 3.
+template <class Solver>
+DamBreakRun dam_break(typename Solver::Options o, const char* label) {
+    const double a = 1.0, dx = a / 20, g = 9.81;
+    o.sph.dx = dx;
+    typename Solver::state_type state;
+    const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
+    const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
+    shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0, layers);
+    Solver solver(o);
+    if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, 2 * a);
+    shoal::RunOptions ro;
+    ro.t_end = 3.0 / std::sqrt(2 * g / a);
+    ro.output_every = ro.t_end / 60;
+    ro.progress_every_s = 0;
+    DamBreakRun r;
+    const auto summary = shoal::run(solver, state, ro, [&](const auto& s) {
+        const auto f = shoal::measure_dam_break(s.particles, dx);
+        if (!r.front.empty() && f.front_x / a < r.front.back().Z - 1e-12) r.front_monotone = false;
+        r.front.push_back({s.time * std::sqrt(2 * g / a), f.front_x / a});
+    });
+    for (std::size_t i = 0; i < state.particles.size(); ++i) {
+        const auto x = state.particles[shoal::field::position][i];
+        if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid &&
+            (x[0] < 0 || x[0] > geometry.tank_length || x[1] < 0))
+            ++r.fluid_lost;
+    }
+    std::printf("%s, a/dx = 20: %s\n", label, summary.line().c_str());
+    r.max_error = front_error(r.front, "dambreak_martin_moyce_1952_front.csv", label);
+    r.max_error_ko = front_error(r.front, "dambreak_koshizuka_oka_1996_front_exp.csv", label);
+    return r;
+}
 
 const DamBreakRun& wcsph_dam_break() {
     static const DamBreakRun run = [] {
         using Solver = shoal::WCSPH<2>;
-        const double a = 1.0, dx = a / 20, g = 9.81;
         Solver::Options o;
-        o.sph.dx = dx;
-        o.max_velocity = 2 * std::sqrt(g * 2 * a);
+        o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
         o.alpha = 0.1;
-        Solver::state_type state;
-        const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
-        shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0, 3);
-        Solver solver(o);
-        solver.set_hydrostatic(state, 2 * a);
-        shoal::RunOptions ro;
-        ro.t_end = 3.0 / std::sqrt(2 * g / a);
-        ro.output_every = ro.t_end / 60;
-        ro.progress_every_s = 0;
-        DamBreakRun r;
-        shoal::run(solver, state, ro, [&](const auto& s) {
-            const auto f = shoal::measure_dam_break(s.particles, dx);
-            if (!r.front.empty() && f.front_x / a < r.front.back().Z - 1e-12) r.front_monotone = false;
-            r.front.push_back({s.time * std::sqrt(2 * g / a), f.front_x / a});
-        });
-        for (std::size_t i = 0; i < state.particles.size(); ++i) {
-            const auto x = state.particles[shoal::field::position][i];
-            if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid &&
-                (x[0] < 0 || x[0] > geometry.tank_length || x[1] < 0))
-                ++r.fluid_lost;
-        }
-        std::printf("WCSPH dam break, a/dx = 20: front Z against Martin & Moyce (T <= 3, tolerance 5 %%)\n");
-        for (const Point& e : read_front_table(SHOAL_VALIDATION_DATA_DIR "/dambreak_martin_moyce_1952_front.csv")) {
-            if (e.T > 3.0) continue;
-            auto hi = std::lower_bound(r.front.begin(), r.front.end(), e.T, [](const Point& p, double T) { return p.T < T; });
-            if (hi == r.front.begin() || hi == r.front.end()) continue;
-            const auto lo = hi - 1;
-            const double Z = lo->Z + (hi->Z - lo->Z) * (e.T - lo->T) / (hi->T - lo->T);
-            const double err = (Z - e.Z) / e.Z;
-            r.max_error = std::max(r.max_error, std::abs(err));
-            std::printf("  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  error %+.1f %%\n", e.T, e.Z, Z, 100 * err);
-        }
-        std::printf("  max |error| = %.1f %%\n", 100 * r.max_error);
-        return r;
+        return dam_break<Solver>(o, "WCSPH (alpha 0.1)");
     }();
+    return run;
+}
+
+const DamBreakRun& isph_dam_break() {
+    static const DamBreakRun run = dam_break<shoal::ConsistentISPH<2>>({}, "ISPH (ConsistentISPH, quintic)");
     return run;
 }
 
@@ -108,4 +132,26 @@ TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[val
 // resolution (12.7 % at a/dx = 40), so it is not a discretisation error.
 TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][wcsph][dam-break][!mayfail]") {
     CHECK(wcsph_dam_break().max_error < 0.05);
+}
+
+TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][isph][dam-break]") {
+    const auto& r = isph_dam_break();
+    CHECK(r.front_monotone);
+    CHECK(r.front.back().Z > 3.0);
+}
+
+// Not met: by T = 3, 5 of 1200 fluid particles sit below the floor's face, by at most 7 mm
+// (0.14 dx; the first wall row is 0.5 dx below the face), where the thin surge slides along the
+// floor. A stronger density term (relaxation 0.3) leaves 2. WCSPH loses none.
+TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[validation][isph][dam-break][!mayfail]") {
+    const auto& r = isph_dam_break();
+    std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3\n", r.fluid_lost);
+    CHECK(r.fluid_lost == 0);
+}
+
+// The issue's goal for ISPH. Not met: the front leads Martin & Moyce by up to 17.7 % near
+// T = 1.2 (WCSPH, with artificial viscosity 0.1, by 9.8 %), and Koshizuka & Oka by up to 21.7 %;
+// see docs/isph_status.md.
+TEST_CASE("ISPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][isph][dam-break][!mayfail]") {
+    CHECK(isph_dam_break().max_error < 0.05);
 }
