@@ -5,6 +5,7 @@ endfunction()
 
 shoal_add_example(summation_density)
 shoal_add_example(dam_break)
+shoal_add_example(channel_flow)
 target_compile_definitions(dam_break PRIVATE
   SHOAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_dam_break.py"
   SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation")

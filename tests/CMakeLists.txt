@@ -20,7 +20,7 @@ shoal_add_test_suite(test_rheology rheology/test_laws.cpp operators/test_shear_r
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
-set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp)
+set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()
@@ -79,4 +79,8 @@ if(SHOAL_BUILD_EXAMPLES)
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_bad_options.py
             $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/driver_bad_options)
   set_tests_properties(driver_dam_break_bad_options PROPERTIES LABELS "drivers")
+  add_test(NAME driver_channel_flow
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_channel_flow.py
+            $<TARGET_FILE:channel_flow> ${CMAKE_CURRENT_BINARY_DIR}/driver_channel_flow)
+  set_tests_properties(driver_channel_flow PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()

@@ -35,6 +35,7 @@
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/power_law.hpp"
 #include "shoal/run.hpp"
+#include "shoal/scenes/channel.hpp"
 #include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
 #include "shoal/scenes/probes.hpp"

@@ -146,7 +146,7 @@ TEST_CASE("ISPH with the consistent Laplacian: one projection from rest is hydro
                                             shoal::StabilisedSource, shoal::NoFreeSurface, shoal::NoShifting,
                                             shoal::ConsistentLaplacian>;
     Consistent::Options o;
-    o.laplacian.morris_blend = 0.0;
+    o.laplacian.only_near_surface = false;  // consistent rows everywhere: no flags, no Dirichlet layer
     const auto consistent = one_projection_from_rest<Consistent>(o, 1e-3);
     const auto paper = one_projection_from_rest<shoal::ThreeStepISPH<2>>({}, 1e-3);
     std::printf("one projection from rest (20 deep, dt = 1e-3 s): consistent operator: pressure error %.3e rho g H "

@@ -122,6 +122,7 @@ public:
         for (const auto& body : moving_) vmax = std::max(vmax, static_cast<double>(body.velocity(state.time).norm()));
         TimeStepLimits l;
         if (vmax > 0) l.cfl = options_.cfl * h / vmax;
+        // The law's bound over all shear rates (the paper's Cross law: 1000 mu_B).
         l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
         l.body_force = body_force_limit(h, options_.sph.gravity.norm());
         return l;
@@ -272,7 +273,7 @@ private:
         const auto& rheology = options_.rheology;
         auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
         auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
-        options_.viscous.add(hood_, std::span<const Scalar>(p[field::mass]), std::span<const vec_type>(viscous_velocity_),
+        options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(p[field::mass]), std::span<const vec_type>(viscous_velocity_),
                              std::span<const Scalar>(rho_force_), std::span<const unsigned char>(is_fluid_), mu_of,
                              takes_part, options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h(),
                              std::span<vec_type>(accel_), tensor_scratch_);

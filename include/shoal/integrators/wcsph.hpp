@@ -123,6 +123,7 @@ public:
         }
         TimeStepLimits l;
         l.cfl = options_.cfl * h / (options_.c0() + vmax);
+        // The law's bound over all shear rates (the paper's Cross law: 1000 mu_B).
         l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
         l.body_force = body_force_limit(h, amax);
         return l;
@@ -278,7 +279,7 @@ private:
         if (rheology.max_viscosity() > 0) {
             auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
             auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
-            options_.viscous.add(hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_),
+            options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_),
                                  std::span<const Scalar>(rho), std::span<const unsigned char>(is_fluid_), mu_of, takes_part,
                                  eta_sq, a, tensor_scratch_);
         }

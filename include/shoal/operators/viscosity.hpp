@@ -21,22 +21,43 @@ namespace shoal {
 
 /// \brief Morris, Fox & Zhu (1997, J. Comput. Phys. 136) viscous term:
 /// \f$ a_i \mathrel{+}= \sum_j \frac{m_j(\mu_i+\mu_j)\, r_{ij}\cdot\nabla_i W_{ij}}{\rho_i\rho_j(r_{ij}^2+\eta^2)} (v_i - v_j) \f$.
-/// Cheap (one pass) and second order for Newtonian fluid; mu is evaluated at gamma_dot = 0
-/// unless a shear-rate field is supplied (the Newtonian case needs none).
-struct MorrisViscosity {
+/// Cheap (one pass) and second order for Newtonian fluid. For a shear-dependent law
+/// (`newtonian` false) each particle's \f$ \mu_i = \mu_{eff}(\dot\gamma_i) \f$ comes from its SPH shear
+/// rate first (velocity_gradient.hpp, correction `Correction`, Bonet & Lok's by default), the usual generalised-Newtonian
+/// SPH (e.g. Shao & Lo 2003; Fourtakas & Rogers 2016). Unlike the stress divergence below, this
+/// compact form damps particle-scale (odd-even) velocity modes.
+template <class Correction = KernelGradientCorrection>
+struct BasicMorrisViscosity {
     static constexpr const char* name = "morris";
+    Correction correction{};
 
-    template <class Hood, class S, int Dim, class MuOf, class TakesPart>
+    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S eta_sq,
-             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& /*scratch*/) const {
-        Hood::parallel_for(accel.size(), [&](std::size_t i) {
+             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& scratch) const {
+        const std::size_t n = accel.size();
+        // mu of every fluid particle, once (kept in the scratch tensors' (0,0) entry). The shear
+        // rate uses fluid neighbours only: wall ghost velocities are built for the Laplacian, not
+        // for gradients (with them the wall shear rate comes out 30 % low in a channel), and the
+        // correction makes that one-sided gradient exact for linear fields. A wall neighbour
+        // takes the fluid particle's viscosity.
+        scratch.resize(n);
+        auto fluid = [&](std::size_t j) { return is_fluid[j] != 0; };
+        Hood::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid[i]) return;
-            const S mu_i = mu_of(i, S(0));
+            S gamma_dot = 0;
+            if constexpr (!newtonian)
+                gamma_dot = shear_rate(strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, fluid, correction)));
+            scratch[i](0, 0) = mu_of(i, gamma_dot);
+        });
+        Hood::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid[i]) return;
+            const S mu_i = scratch[i](0, 0);
             Vec<S, Dim> sum = Vec<S, Dim>::Zero();
             hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g) {
                 if (!takes_part(j)) return;
-                const S coeff = mass[j] * (mu_i + mu_of(j, S(0))) * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
+                const S mu_j = is_fluid[j] ? scratch[j](0, 0) : mu_i;
+                const S coeff = mass[j] * (mu_i + mu_j) * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
                 sum += coeff * (v[i] - v[j]);
             });
             accel[i] += sum;
@@ -44,18 +65,23 @@ struct MorrisViscosity {
     }
 };
 
+using MorrisViscosity = BasicMorrisViscosity<KernelGradientCorrection>;
+
 /// \brief The paper's eq. 5: \f$ a_i \mathrel{+}= \sum_j m_j (\tau_i/\rho_i^2 + \tau_j/\rho_j^2)\cdot\nabla_i W_{ij} \f$
 /// with \f$ \tau = 2\mu_{eff}(\dot\gamma) D \f$, \f$ D = (\nabla v + \nabla v^T)/2 \f$,
 /// \f$ \dot\gamma = \sqrt{2 D:D} \f$ and the SPH gradient
 /// \f$ \nabla v_i = \sum_j (m_j/\rho_j)(v_j - v_i)\otimes\nabla_i W_{ij} \f$ (Shao & Lo 2003).
-/// The path non-Newtonian laws take: mu depends on the local shear rate. `Correction` selects
-/// the velocity-gradient correction (velocity_gradient.hpp).
+/// mu depends on the local shear rate. `Correction` selects the velocity-gradient correction
+/// (velocity_gradient.hpp). Caveat, measured in tests/validation/test_channel_flow.cpp: the
+/// divergence of a gradient does not see particle-scale (odd-even) velocity modes, so nothing
+/// damps them; a channel profile alternates row by row around the exact one. Prefer
+/// BasicMorrisViscosity, which takes the same shear-dependent viscosity.
 template <class Correction = NoGradientCorrection>
 struct BasicStressDivergence {
     static constexpr const char* name = "stress-divergence";
     Correction correction{};
 
-    template <class Hood, class S, int Dim, class MuOf, class TakesPart>
+    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S /*eta_sq*/,
              std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& tau) const {

@@ -37,12 +37,12 @@ void for_each_lattice_point(const Vec<Scalar, Dim>& lo, const Vec<Scalar, Dim>& 
 }
 }  // namespace detail
 
-/// \brief Appends fluid particles on the lattice of spacing dx filling the box [lo, hi)
-/// (centres at lo + (k + 1/2) dx), of density rho0 and mass `mass` (default rho0 dx^Dim; see
-/// lattice_mass). Returns how many.
+/// \brief Appends particles of kind `kind` on the lattice of spacing dx filling the box
+/// [lo, hi) (centres at lo + (k + 1/2) dx), of density rho0 and mass `mass` (default
+/// rho0 dx^Dim; see lattice_mass). Returns the index of the first new particle.
 template <class P, int Dim = P::dim, class Scalar = typename P::scalar_type>
-std::size_t add_fluid_block(P& particles, const Vec<Scalar, Dim>& lo, const Vec<Scalar, Dim>& hi, Scalar dx, Scalar rho0,
-                            std::uint8_t phase = 0, Scalar mass = 0) {
+std::size_t add_block(P& particles, const Vec<Scalar, Dim>& lo, const Vec<Scalar, Dim>& hi, Scalar dx, Scalar rho0,
+                      ParticleKind kind, std::uint8_t phase = 0, Scalar mass = 0) {
     require_positive("dx", dx);
     require_positive("rho0", rho0);
     require_non_negative("mass", mass);
@@ -54,10 +54,19 @@ std::size_t add_fluid_block(P& particles, const Vec<Scalar, Dim>& lo, const Vec<
         particles[field::position][first + k] = points[k];
         particles[field::mass][first + k] = mass;
         particles[field::density][first + k] = rho0;
-        particles[field::kind][first + k] = ParticleKind::fluid;
+        particles[field::kind][first + k] = kind;
         particles[field::phase][first + k] = phase;
     }
-    return points.size();
+    return first;
+}
+
+/// \brief Appends fluid particles filling [lo, hi) (see add_block). Returns how many.
+template <class P, int Dim = P::dim, class Scalar = typename P::scalar_type>
+std::size_t add_fluid_block(P& particles, const Vec<Scalar, Dim>& lo, const Vec<Scalar, Dim>& hi, Scalar dx, Scalar rho0,
+                            std::uint8_t phase = 0, Scalar mass = 0) {
+    const std::size_t before = particles.size();
+    add_block(particles, lo, hi, dx, rho0, ParticleKind::fluid, phase, mass);
+    return particles.size() - before;
 }
 
 /// \brief Appends `layers` layers of fixed wall particles around the box [lo, hi] (outside it),

@@ -1,0 +1,78 @@
+#pragma once
+/// \file
+/// \brief Plane channel flow between two plates, periodic along x (Poiseuille, power-law and
+/// Bingham channel flows), and the velocity profile across it.
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace shoal {
+
+/// \brief Plates at y = 0 and y = width; the strip [0, length) repeats along x.
+struct ChannelGeometry {
+    double width = 1e-3;  ///< m
+    double length = 0;    ///< m; 0: 12 dx (the flow is uniform along x)
+
+    void validate(double dx) const {
+        require_positive("width", width);
+        require_non_negative("length", length);
+        if (width < 4 * dx) throw_invalid("dx", dx, "at most width / 4 = " + detail::to_text(width / 4));
+        if (length != 0 && length < 4 * dx) throw_invalid("length", length, ">= 4 dx = " + detail::to_text(4 * dx) + " (or 0)");
+    }
+    [[nodiscard]] double strip_length(double dx) const { return length > 0 ? length : 12 * dx; }
+};
+
+/// \brief Fills `particles` with fluid between the plates and `layers` layers of wall
+/// particles on each; returns the domain (periodic in x, open in y) the solver needs.
+template <class P>
+Domain<2, typename P::scalar_type> build_channel(P& particles, const ChannelGeometry& g, double dx, double rho0, int layers,
+                                                 double mass = 0) {
+    static_assert(P::dim == 2, "shoal: the channel scene is 2D");
+    require_positive("dx", dx);
+    g.validate(dx);
+    if (layers < 1) throw_invalid("wall layers", layers, "integer >= 1");
+    using S = typename P::scalar_type;
+    using V = Vec<S, 2>;
+    const S length = static_cast<S>(std::round(g.strip_length(dx) / dx) * dx), w = static_cast<S>(g.width);
+    const S d = static_cast<S>(dx), t = static_cast<S>(layers * dx);
+    add_fluid_block(particles, V(0, 0), V(length, w), d, S(rho0), 0, S(mass));
+    add_block(particles, V(0, -t), V(length, 0), d, S(rho0), ParticleKind::wall, 0, S(mass));
+    add_block(particles, V(0, w), V(length, w + t), d, S(rho0), ParticleKind::wall, 0, S(mass));
+    return Domain<2, S>{V(0, -t), V(length, w + t), {Boundary::periodic, Boundary::open}};
+}
+
+/// \brief One point of the profile: mean x-velocity of the fluid particles in a band of
+/// height dx centred at y.
+struct ProfilePoint {
+    double y = 0, u = 0;
+};
+
+/// \brief The velocity profile across the channel: bands of height dx from y = 0 to width.
+template <class P>
+std::vector<ProfilePoint> channel_profile(const P& particles, const ChannelGeometry& g, double dx) {
+    const auto bands = static_cast<std::size_t>(std::lround(g.width / dx));
+    std::vector<double> sum(bands, 0.0);
+    std::vector<std::size_t> count(bands, 0);
+    const auto x = particles[field::position];
+    const auto v = particles[field::velocity];
+    const auto kind = particles[field::kind];
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (kind[i] != ParticleKind::fluid) continue;
+        const auto band = static_cast<long>(std::floor(static_cast<double>(x[i][1]) / dx));
+        if (band < 0 || band >= static_cast<long>(bands)) continue;
+        sum[static_cast<std::size_t>(band)] += static_cast<double>(v[i][0]);
+        ++count[static_cast<std::size_t>(band)];
+    }
+    std::vector<ProfilePoint> profile;
+    for (std::size_t b = 0; b < bands; ++b)
+        if (count[b] > 0) profile.push_back({(static_cast<double>(b) + 0.5) * dx, sum[b] / static_cast<double>(count[b])});
+    return profile;
+}
+
+}  // namespace shoal
