@@ -104,12 +104,12 @@ TEST_CASE("power-law channel flow with n = 0.5 matches the analytic steady profi
     CHECK(thinning_run().l2 < 0.02);
 }
 
-// Bingham, bi-viscous cap mu_max = 20 mu_B (the plug's own shear then moves its speed by
-// (y0 / (W/2 - y0))^2 / 20 = 0.9 %), tau_B = 0.3 tau_w: plug half-width y0 = 0.15 W. The
-// explicit viscous step pays for the cap: dt = 0.125 h^2 rho / (20 mu_B), 1.1e5 steps to 1.5 s
-// (a cap of 100 mu_B took 8 min and gave the same plug-speed error, -6.9 %).
-// Not met: the plug is 7 % slow (width within 2 %), the same 7 % deficit next to the plates as
-// the n = 0.5 power law.
+// Bingham, bi-viscous cap mu_max = 20 mu_B, tau_B = 0.3 tau_w: plug half-width y0 = 0.15 W.
+// The explicit viscous step pays for the cap: dt = 0.125 h^2 rho / (20 mu_B), 1.1e5 steps to
+// 1.5 s. Not met, and the two measures pull against each other with the cap: cap 20 mu_B, plug
+// speed -3.9 % but the plug itself shears, so the 99 % width is 25 % narrow; cap 100 mu_B (8 min),
+// width -1.8 % but speed -6.9 % (the same deficit next to the plates as the n = 0.5 power law).
+// An implicit viscous step (issue 4) would make a stiff cap affordable.
 TEST_CASE("Bingham channel flow: plug width and plug speed within 5 % of the analytic solution (not met)",
           "[validation][rheology][channel][!mayfail]") {
     const double mu_b = 1e-3, tau_w = rho0 * F * W / 2, tau_b = 0.3 * tau_w, y0 = tau_b / (rho0 * F);

@@ -2,7 +2,8 @@
 // plates L = 1 mm apart, periodic in x, driven by a body force F = 2e-4 m/s^2, nu = 1e-6 m^2/s,
 // started from rest. Analytic series:
 //   u(y, t) = F y (L - y) / (2 nu) - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2).
-// WCSPH with Morris viscosity and no-slip walls (ghost velocities); artificial viscosity off.
+// WCSPH with Morris viscosity and no-slip walls (ghost velocities), artificial viscosity off;
+// and ISPH (ConsistentISPH: quintic, Morris viscosity; no free surface, so the PPE is pinned).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,9 +11,10 @@
 #include <numbers>
 #include <vector>
 
+#include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/run.hpp"
-#include "shoal/scenes/lattice.hpp"
+#include "shoal/scenes/channel.hpp"
 
 namespace {
 
@@ -29,39 +31,23 @@ double analytic(double y, double t) {
 }
 
 // Relative L2 error of the x-velocity of the fluid particles at the given times.
+template <class Solver>
 std::vector<double> poiseuille_errors(int across, const std::vector<double>& times) {
-    using Solver = shoal::WCSPH<2>;
     using V = shoal::Vec<double, 2>;
-    const double dx = L / across, length = 12 * dx;
-    Solver::Options o;
+    const double dx = L / across;
+    typename Solver::Options o;
     o.sph.dx = dx;
     o.sph.rho0 = rho0;
     o.sph.gravity = V(F, 0);
     o.rheology.mu = nu * rho0;
-    o.max_velocity = F * L * L / (8 * nu);
-    o.alpha = 0;
-    o.delta = 0;
-    const shoal::Domain<2> domain{V(0, 0), V(length, 0), {shoal::Boundary::periodic, shoal::Boundary::open}};
-    Solver::state_type state;
-    shoal::add_fluid_block(state.particles, V(0, 0), V(length, L), dx, rho0);
-    // Plates: three layers below y = 0 and above y = L, across the periodic length.
-    shoal::add_wall_box(state.particles, V(-10 * dx, 0), V(length + 10 * dx, L), dx, 3, rho0, false);
-    {  // keep only the plate particles inside the periodic strip [0, length)
-        auto& p = state.particles;
-        std::vector<std::size_t> keep;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const double x = p[shoal::field::position][i][0];
-            if (x >= 0 && x < length) keep.push_back(i);
-        }
-        Solver::particles_type kept(keep.size());
-        for (std::size_t k = 0; k < keep.size(); ++k) {
-            kept[shoal::field::position][k] = p[shoal::field::position][keep[k]];
-            kept[shoal::field::mass][k] = p[shoal::field::mass][keep[k]];
-            kept[shoal::field::density][k] = p[shoal::field::density][keep[k]];
-            kept[shoal::field::kind][k] = p[shoal::field::kind][keep[k]];
-        }
-        p = kept;
+    if constexpr (requires { o.alpha; }) {
+        o.max_velocity = F * L * L / (8 * nu);
+        o.alpha = 0;
+        o.delta = 0;
     }
+    typename Solver::state_type state;
+    const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
+    const auto domain = shoal::build_channel(state.particles, shoal::ChannelGeometry{.width = L}, dx, rho0, layers);
     Solver solver(o, domain);
     std::vector<double> errors;
     for (double t : times) {
@@ -89,7 +75,7 @@ TEST_CASE("WCSPH Poiseuille flow matches the transient series and converges with
     const std::vector<double> times = {0.05, 0.1, 0.2, 1.0};  // by t = 1 s the transient is down to exp(-pi^2) = 5e-5
     std::vector<std::vector<double>> errors;
     for (int across : {10, 20, 40}) {
-        errors.push_back(poiseuille_errors(across, times));
+        errors.push_back(poiseuille_errors<shoal::WCSPH<2>>(across, times));
         std::printf("Poiseuille, %d particles across: relative L2 error of u at t = 0.05, 0.1, 0.2, 1 s: "
                     "%.2e %.2e %.2e %.2e (steady tolerance 2e-2 at 20+ across)\n",
                     across, errors.back()[0], errors.back()[1], errors.back()[2], errors.back()[3]);
@@ -100,4 +86,17 @@ TEST_CASE("WCSPH Poiseuille flow matches the transient series and converges with
     CHECK(errors[2].back() < errors[1].back());
     for (const auto& e : errors)
         for (double v : e) CHECK(v < 0.1);  // transient profiles follow the series too
+}
+
+TEST_CASE("ISPH Poiseuille flow matches the transient series", "[validation][isph][poiseuille]") {
+    const std::vector<double> times = {0.1, 1.0};
+    std::vector<std::vector<double>> errors;
+    for (int across : {10, 20}) {
+        errors.push_back(poiseuille_errors<shoal::ConsistentISPH<2>>(across, times));
+        std::printf("ISPH Poiseuille, %d particles across: relative L2 error of u at t = 0.1, 1 s: %.2e %.2e "
+                    "(steady tolerance 2e-2 at 20+ across)\n", across, errors.back()[0], errors.back()[1]);
+        CHECK(errors.back()[0] < 0.1);
+    }
+    CHECK(errors[1].back() < 0.02);
+    CHECK(errors[1].back() < errors[0].back());  // the error drops with resolution
 }

@@ -363,17 +363,33 @@ private:
                 if (unknown) particle_of_.push_back(i);
             }
             const std::size_t nu = particle_of_.size();
+            // Without a free surface (a periodic channel, a full closed box) pressure is defined
+            // up to a constant: the first fluid unknown is then pinned at P = 0.
+            bool anchored = false;
+            std::size_t pinned = nu;
+            for (std::size_t k = 0; k < nu; ++k) {
+                const std::size_t i = particle_of_[k];
+                if (is_fluid_[i] && pinned == nu) pinned = k;
+                if (consistent_rows_[i]) anchored = true;
+            }
+            for (std::size_t i = 0; i < n && !anchored; ++i) anchored = is_fluid_[i] && unknown_of_[i] < 0;
+            if (anchored) pinned = nu;
             b.resize(static_cast<Eigen::Index>(nu));
             x.resize(static_cast<Eigen::Index>(nu));
             for (std::size_t k = 0; k < nu; ++k) {
                 const std::size_t i = particle_of_[k];
-                b[static_cast<Eigen::Index>(k)] =
-                    is_fluid_[i] ? -options_.source(rho_force_[i], rho0, divergence_[i], dt) : walls_.hydrostatic[i];
+                b[static_cast<Eigen::Index>(k)] = k == pinned ? Scalar(0)
+                                                  : is_fluid_[i] ? -options_.source(rho_force_[i], rho0, divergence_[i], dt)
+                                                                 : walls_.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
             }
             // Row k: fluid -> -(PPE Laplacian); wall -> P_w - sum_f (W_wf / sum W) P_f.
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
+                if (k == pinned) {
+                    emit(k, Scalar(1));
+                    return;
+                }
                 if constexpr (Laplacian::consistent) {
                     if (consistent_rows_[i]) {
                         consistent_row(p, i, emit);
@@ -507,10 +523,11 @@ private:
 
 /// \brief The composition validated on the still tank (docs/isph_status.md): the consistent
 /// operator near the free surface with Morris's elsewhere, the stabilised source, density-ratio
-/// surface flags, and the quintic spline (with the cubic spline the square starting lattice
-/// collapses under load within about 0.5 s; see the status page).
+/// surface flags, the quintic spline (with the cubic spline the square starting lattice
+/// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
+/// (the paper's stress divergence leaves odd-even velocity modes undamped).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
-          class Viscous = StressDivergence>
+          class Viscous = MorrisViscosity>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<Eigen::IncompleteLUT>, Viscous,
                                      StabilisedSource, DensityRatioSurface, NoShifting, ConsistentLaplacian>;
 
