@@ -334,10 +334,12 @@ private:
                 divergence_[i] = div / rho_force_[i];
             });
         }
-        // Unknowns: fluid off the free surface, and walls with fluid in reach. A wall cannot pull
-        // on the fluid: a wall whose pressure comes out negative (above the free surface, where
-        // the extrapolation P_f - rho g dy goes below the ambient 0) is set to P = 0 and the
-        // system solved again (an active set; two rounds suffice in practice).
+        // Unknowns: fluid off the free surface, and walls with fluid in reach. MorrisLaplacian: a
+        // wall cannot pull on the fluid, so a wall whose pressure comes out negative (above the
+        // free surface, where the extrapolation P_f - rho g dy goes below the ambient 0) is set
+        // to P = 0 and the system solved again (an active set; two rounds suffice in practice).
+        // ConsistentLaplacian: no release; the projection itself keeps fluid out of the walls,
+        // and a released wall (mass without pressure) pushes corner particles off the side walls.
         for (std::size_t i = 0; i < n; ++i) wall_released_[i] = 0;
         const auto kernel = hood_.kernel();
         const Scalar h = hood_.h();
