@@ -3,6 +3,8 @@
 // bands of height dx across the channel at each output time, y from the lower plate) and the
 // summary line. WCSPH with the Morris viscous operator, each particle's viscosity from its shear
 // rate. Exit codes: 2 bad input, 3 numerical failure.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -29,16 +31,12 @@ struct Options {
 template <class Law>
 int simulate(const Options& opt, const Law& law) {
     using Solver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, Law, shoal::MorrisViscosity>;
-    using V = shoal::Vec<double, 2>;
     typename Solver::Options so;
-    so.sph.dx = opt.dx;
-    so.sph.rho0 = opt.rho;
-    so.sph.gravity = V(opt.body_force, 0);
+    // c0 from the Newtonian Poiseuille speed at the viscosity at gamma_dot = 1/s: F W^2 / (8 nu).
+    const double max_velocity =
+        std::max(1e-9, std::abs(opt.body_force) * opt.width * opt.width * opt.rho / (8 * std::max(law.viscosity(1.0), 1e-12)));
+    shoal::configure_channel(so, opt.dx, opt.rho, opt.body_force, max_velocity);
     so.rheology = law;
-    // c0 from the Newtonian Poiseuille speed at the plates' viscosity scale: F W^2 / (8 nu).
-    so.max_velocity = std::max(1e-9, opt.body_force * opt.width * opt.width * opt.rho / (8 * std::max(law.viscosity(1.0), 1e-12)));
-    so.alpha = 0;
-    so.delta = 0;
     so.validate();
     const shoal::ChannelGeometry geometry{.width = opt.width};
     typename Solver::state_type state;

@@ -35,16 +35,10 @@ struct ChannelRun {
 template <class Law, class Viscous = shoal::MorrisViscosity, class Exact>
 ChannelRun run_channel(const Law& law, double t_end, Exact&& exact) {
     using Solver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, Law, Viscous>;
-    using V = shoal::Vec<double, 2>;
     const double dx = W / across;
     typename Solver::Options o;
-    o.sph.dx = dx;
-    o.sph.rho0 = rho0;
-    o.sph.gravity = V(F, 0);
+    shoal::configure_channel(o, dx, rho0, F, /*max_velocity=*/1e-4);  // above every profile's maximum here (3e-5 m/s)
     o.rheology = law;
-    o.max_velocity = 1e-4;  // above every profile's maximum here (3e-5 m/s)
-    o.alpha = 0;
-    o.delta = 0;
     typename Solver::state_type state;
     const shoal::ChannelGeometry geometry{.width = W};
     const auto domain = shoal::build_channel(state.particles, geometry, dx, rho0, 3);

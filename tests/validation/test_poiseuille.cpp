@@ -33,18 +33,10 @@ double analytic(double y, double t) {
 // Relative L2 error of the x-velocity of the fluid particles at the given times.
 template <class Solver>
 std::vector<double> poiseuille_errors(int across, const std::vector<double>& times) {
-    using V = shoal::Vec<double, 2>;
     const double dx = L / across;
     typename Solver::Options o;
-    o.sph.dx = dx;
-    o.sph.rho0 = rho0;
-    o.sph.gravity = V(F, 0);
+    shoal::configure_channel(o, dx, rho0, F, /*max_velocity=*/F * L * L / (8 * nu));
     o.rheology.mu = nu * rho0;
-    if constexpr (requires { o.alpha; }) {
-        o.max_velocity = F * L * L / (8 * nu);
-        o.alpha = 0;
-        o.delta = 0;
-    }
     typename Solver::state_type state;
     const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
     const auto domain = shoal::build_channel(state.particles, shoal::ChannelGeometry{.width = L}, dx, rho0, layers);

@@ -158,7 +158,7 @@ public:
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
-        wall_density_part(p, wall_part_);
+        if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
         viscous_step(p, S_dt);
 
         // Step 3: move with V**, rho* by summation, free surface, PPE, pressure correction.
@@ -168,12 +168,14 @@ public:
         move_boundaries(x, x_old, state.time, dt_in);
         hood_.update(x);
         hood_.summation_density(m, rho);
-        // The walls' share of rho* is taken at r(t): the wall rows of the pressure system already
-        // carry the wall-normal motion (Neumann data), so the source must not count it again.
-        wall_density_part(p, wall_part_now_);
-        if constexpr (!Laplacian::consistent)
+        // MorrisLaplacian: the walls' share of rho* is taken at r(t): the wall rows of the
+        // pressure system already carry the wall-normal motion (Neumann data), so the source
+        // must not count it again. (ConsistentLaplacian differentiates the correction itself.)
+        if constexpr (!Laplacian::consistent) {
+            wall_density_part(p, wall_part_now_);
             for (std::size_t i = 0; i < n; ++i)
                 if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
+        }
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
@@ -276,7 +278,7 @@ private:
         options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(p[field::mass]), std::span<const vec_type>(viscous_velocity_),
                              std::span<const Scalar>(rho_force_), std::span<const unsigned char>(is_fluid_), mu_of,
                              takes_part, options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h(),
-                             std::span<vec_type>(accel_), tensor_scratch_);
+                             std::span<vec_type>(accel_), viscous_scratch_);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] += dt * accel_[i];
     }
@@ -517,7 +519,7 @@ private:
     std::vector<unsigned char> is_fluid_;
     std::vector<Scalar> rho_force_, divergence_, wall_part_, wall_part_now_;
     std::vector<vec_type> accel_, viscous_velocity_, kernel_sum_;
-    std::vector<Mat<Scalar, Dim>> tensor_scratch_;
+    ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
     std::vector<unsigned char> wall_released_, consistent_rows_;
     std::vector<std::size_t> particle_of_;

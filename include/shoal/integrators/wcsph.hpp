@@ -281,7 +281,7 @@ private:
             auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
             options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_),
                                  std::span<const Scalar>(rho), std::span<const unsigned char>(is_fluid_), mu_of, takes_part,
-                                 eta_sq, a, tensor_scratch_);
+                                 eta_sq, a, viscous_scratch_);
         }
     }
 
@@ -300,7 +300,7 @@ private:
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
     std::vector<vec_type> viscous_velocity_;
-    std::vector<Mat<Scalar, Dim>> tensor_scratch_;
+    ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
 
 }  // namespace shoal

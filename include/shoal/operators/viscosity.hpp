@@ -7,7 +7,7 @@
 /// in force terms, and `mu_of(i, gamma_dot)`, the effective viscosity of particle i (a constant
 /// for a Newtonian fluid, so a Newtonian scene stores no viscosity array). Particles for which
 /// `takes_part(j)` is false (walls under free slip) are left out of the sums. `scratch` holds
-/// per-particle tensors for two-pass operators.
+/// the per-particle values of the two-pass operators (ViscousScratch).
 
 #include <cmath>
 #include <cstddef>
@@ -18,6 +18,13 @@
 #include "shoal/operators/velocity_gradient.hpp"
 
 namespace shoal {
+
+/// \brief Per-particle storage the viscous operators reuse from step to step.
+template <class S, int Dim>
+struct ViscousScratch {
+    std::vector<Mat<S, Dim>> tau;  ///< deviatoric stress (stress divergence)
+    std::vector<S> mu;             ///< effective viscosity (Morris form)
+};
 
 /// \brief Morris, Fox & Zhu (1997, J. Comput. Phys. 136) viscous term:
 /// \f$ a_i \mathrel{+}= \sum_j \frac{m_j(\mu_i+\mu_j)\, r_{ij}\cdot\nabla_i W_{ij}}{\rho_i\rho_j(r_{ij}^2+\eta^2)} (v_i - v_j) \f$.
@@ -34,29 +41,30 @@ struct BasicMorrisViscosity {
     template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S eta_sq,
-             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& scratch) const {
+             std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
         const std::size_t n = accel.size();
-        // mu of every fluid particle, once (kept in the scratch tensors' (0,0) entry). The shear
+        // mu of every fluid particle, once. The shear
         // rate uses fluid neighbours only: wall ghost velocities are built for the Laplacian, not
         // for gradients (with them the wall shear rate comes out 30 % low in a channel), and the
         // correction makes that one-sided gradient exact for linear fields. A wall neighbour
         // takes the fluid particle's viscosity.
-        scratch.resize(n);
+        auto& mu = scratch.mu;
+        mu.resize(n);
         auto fluid = [&](std::size_t j) { return is_fluid[j] != 0; };
         Hood::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid[i]) return;
             S gamma_dot = 0;
             if constexpr (!newtonian)
                 gamma_dot = shear_rate(strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, fluid, correction)));
-            scratch[i](0, 0) = mu_of(i, gamma_dot);
+            mu[i] = mu_of(i, gamma_dot);
         });
         Hood::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid[i]) return;
-            const S mu_i = scratch[i](0, 0);
+            const S mu_i = mu[i];
             Vec<S, Dim> sum = Vec<S, Dim>::Zero();
             hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g) {
                 if (!takes_part(j)) return;
-                const S mu_j = is_fluid[j] ? scratch[j](0, 0) : mu_i;
+                const S mu_j = is_fluid[j] ? mu[j] : mu_i;
                 const S coeff = mass[j] * (mu_i + mu_j) * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
                 sum += coeff * (v[i] - v[j]);
             });
@@ -84,8 +92,9 @@ struct BasicStressDivergence {
     template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S /*eta_sq*/,
-             std::span<Vec<S, Dim>> accel, std::vector<Mat<S, Dim>>& tau) const {
+             std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
         using M = Mat<S, Dim>;
+        auto& tau = scratch.tau;
         const std::size_t n = accel.size();
         tau.resize(n);
         Hood::parallel_for(n, [&](std::size_t i) {

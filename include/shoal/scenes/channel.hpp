@@ -47,6 +47,24 @@ Domain<2, typename P::scalar_type> build_channel(P& particles, const ChannelGeom
     return Domain<2, S>{V(0, -t), V(length, w + t), {Boundary::periodic, Boundary::open}};
 }
 
+/// \brief Sets the solver options every channel flow needs: spacing, density and the driving
+/// body force along x; for a weakly compressible solver also the expected maximum speed (which
+/// sets c0) and no artificial viscosity or density diffusion, which would add their own
+/// dissipation to the profile.
+template <class Options>
+void configure_channel(Options& o, double dx, double rho0, double body_force, double max_velocity) {
+    using S = decltype(o.sph.dx);
+    o.sph.dx = static_cast<S>(dx);
+    o.sph.rho0 = static_cast<S>(rho0);
+    o.sph.gravity = decltype(o.sph.gravity)::Zero();
+    o.sph.gravity[0] = static_cast<S>(body_force);
+    if constexpr (requires { o.alpha; }) {
+        o.max_velocity = max_velocity;
+        o.alpha = 0;
+        o.delta = 0;
+    }
+}
+
 /// \brief One point of the profile: mean x-velocity of the fluid particles in a band of
 /// height dx centred at y.
 struct ProfilePoint {

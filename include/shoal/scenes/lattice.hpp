@@ -37,6 +37,25 @@ void for_each_lattice_point(const Vec<Scalar, Dim>& lo, const Vec<Scalar, Dim>& 
 }
 }  // namespace detail
 
+namespace detail {
+/// Appends one particle of kind `kind` at each point, of density rho0 and mass `mass` (0:
+/// rho0 dx^Dim). Returns the index of the first new particle.
+template <class P, int Dim = P::dim, class Scalar = typename P::scalar_type>
+std::size_t append_points(P& particles, const std::vector<Vec<Scalar, Dim>>& points, Scalar dx, Scalar rho0,
+                          ParticleKind kind, std::uint8_t phase, Scalar mass) {
+    const std::size_t first = particles.append(points.size());
+    if (mass == 0) mass = rho0 * static_cast<Scalar>(std::pow(dx, Dim));
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        particles[field::position][first + k] = points[k];
+        particles[field::mass][first + k] = mass;
+        particles[field::density][first + k] = rho0;
+        particles[field::kind][first + k] = kind;
+        particles[field::phase][first + k] = phase;
+    }
+    return first;
+}
+}  // namespace detail
+
 /// \brief Appends particles of kind `kind` on the lattice of spacing dx filling the box
 /// [lo, hi) (centres at lo + (k + 1/2) dx), of density rho0 and mass `mass` (default
 /// rho0 dx^Dim; see lattice_mass). Returns the index of the first new particle.
@@ -48,16 +67,7 @@ std::size_t add_block(P& particles, const Vec<Scalar, Dim>& lo, const Vec<Scalar
     require_non_negative("mass", mass);
     std::vector<Vec<Scalar, Dim>> points;
     detail::for_each_lattice_point<Dim, Scalar>(lo, hi, dx, [&](const Vec<Scalar, Dim>& p) { points.push_back(p); });
-    const std::size_t first = particles.append(points.size());
-    if (mass == 0) mass = rho0 * static_cast<Scalar>(std::pow(dx, Dim));
-    for (std::size_t k = 0; k < points.size(); ++k) {
-        particles[field::position][first + k] = points[k];
-        particles[field::mass][first + k] = mass;
-        particles[field::density][first + k] = rho0;
-        particles[field::kind][first + k] = kind;
-        particles[field::phase][first + k] = phase;
-    }
-    return first;
+    return detail::append_points(particles, points, dx, rho0, kind, phase, mass);
 }
 
 /// \brief Appends fluid particles filling [lo, hi) (see add_block). Returns how many.
@@ -87,17 +97,9 @@ std::vector<std::size_t> add_wall_box(P& particles, const Vec<Scalar, Dim>& lo, 
         for (int d = 0; d < Dim; ++d) inside = inside && p[d] > lo[d] && p[d] < hi[d];
         if (!inside) points.push_back(p);
     });
-    const std::size_t first = particles.append(points.size());
-    if (mass == 0) mass = rho0 * static_cast<Scalar>(std::pow(dx, Dim));
+    const std::size_t first = detail::append_points(particles, points, dx, rho0, ParticleKind::wall, 0, mass);
     std::vector<std::size_t> indices(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k) {
-        const std::size_t i = first + k;
-        particles[field::position][i] = points[k];
-        particles[field::mass][i] = mass;
-        particles[field::density][i] = rho0;
-        particles[field::kind][i] = ParticleKind::wall;
-        indices[k] = i;
-    }
+    for (std::size_t k = 0; k < points.size(); ++k) indices[k] = first + k;
     return indices;
 }
 
