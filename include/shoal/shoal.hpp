@@ -33,6 +33,7 @@
 #include "shoal/rheology/concepts.hpp"
 #include "shoal/rheology/cross.hpp"
 #include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
 #include "shoal/rheology/power_law.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/channel.hpp"

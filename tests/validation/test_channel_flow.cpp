@@ -9,6 +9,8 @@
 // no-slip plates, W = 1 mm, 20 particles across, F = 2e-4 m/s^2; the laws are set so that the
 // wall viscosity is about 1e-3 Pa s (the Newtonian Poiseuille case of test_poiseuille.cpp). The
 // paper's stress-divergence operator (eq. 5) is measured too: it leaves an odd-even pattern.
+// The Bingham plug needs a stiff regularisation, which the explicit viscous step cannot afford
+// (dt <= 0.125 h^2 rho / mu_max); it runs with ISPH and the implicit (backward-Euler) viscous step.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/rheology/bingham.hpp"
 #include "shoal/rheology/power_law.hpp"
@@ -32,19 +35,30 @@ struct ChannelRun {
     double l2 = 0;  // relative L2 error of the profile against `exact`
 };
 
-template <class Law, class Viscous = shoal::MorrisViscosity, class Exact>
-ChannelRun run_channel(const Law& law, double t_end, Exact&& exact) {
-    using Solver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, Law, Viscous>;
-    const double dx = W / across;
+template <class Law, class Viscous>
+using WcsphFor = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, Law, Viscous>;
+// ISPH with the cubic spline: the channel has no vertical load, so the square-lattice
+// instability of docs/isph_status.md does not arise (and the run matches WCSPH's kernel).
+template <class Law, class Viscous>
+using IsphFor = shoal::ConsistentISPH<2, double, shoal::CubicSpline, Law, Viscous>;
+
+template <class Law, class Viscous = shoal::MorrisViscosity, template <class, class> class SolverFor = WcsphFor, class Exact>
+ChannelRun run_channel(const Law& law, double t_end, Exact&& exact, double particles_across = across,
+                       shoal::TimeStepControl time_step = shoal::AdaptiveTimeStep{}, Viscous viscous = {}) {
+    using Solver = SolverFor<Law, Viscous>;
+    const double dx = W / particles_across;
     typename Solver::Options o;
     shoal::configure_channel(o, dx, rho0, F, /*max_velocity=*/1e-4);  // above every profile's maximum here (3e-5 m/s)
     o.rheology = law;
+    o.viscous = viscous;
     typename Solver::state_type state;
     const shoal::ChannelGeometry geometry{.width = W};
-    const auto domain = shoal::build_channel(state.particles, geometry, dx, rho0, 3);
+    const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
+    const auto domain = shoal::build_channel(state.particles, geometry, dx, rho0, layers);
     Solver solver(o, domain);
     shoal::RunOptions ro;
     ro.t_end = t_end;
+    ro.time_step = time_step;
     ro.progress_every_s = 0;
     const auto summary = shoal::run(solver, state, ro, [](const auto&) {});
     ChannelRun r;
@@ -98,25 +112,22 @@ TEST_CASE("power-law channel flow with n = 0.5 matches the analytic steady profi
     CHECK(thinning_run().l2 < 0.02);
 }
 
-// Bingham, bi-viscous cap mu_max = 20 mu_B, tau_B = 0.3 tau_w: plug half-width y0 = 0.15 W.
-// The explicit viscous step pays for the cap: dt = 0.125 h^2 rho / (20 mu_B), 1.1e5 steps to
-// 1.5 s. Not met, and the two measures pull against each other with the cap: cap 20 mu_B, plug
-// speed -3.9 % but the plug itself shears, so the 99 % width is 25 % narrow; cap 100 mu_B (8 min),
-// width -1.8 % but speed -6.9 % (the same deficit next to the plates as the n = 0.5 power law).
-// An implicit viscous step (issue 4) would make a stiff cap affordable.
-TEST_CASE("Bingham channel flow: plug width and plug speed within 5 % of the analytic solution (not met)",
-          "[validation][rheology][channel][!mayfail]") {
-    const double mu_b = 1e-3, tau_w = rho0 * F * W / 2, tau_b = 0.3 * tau_w, y0 = tau_b / (rho0 * F);
-    const double u_plug = rho0 * F * std::pow(W / 2 - y0, 2) / (2 * mu_b);
-    auto exact = [&](double y) {
-        const double s = std::abs(W / 2 - y);
-        return s <= y0 ? u_plug : rho0 * F / (2 * mu_b) * (std::pow(W / 2 - y0, 2) - std::pow(s - y0, 2));
-    };
-    const shoal::Bingham<shoal::BiViscous> law{.mu_b = mu_b, .tau_b = tau_b, .regularisation = {.mu_max = 20 * mu_b}};
-    const auto r = run_channel(law, 1.5, exact);
-    // Plug speed: the largest band speed. Plug width: where the profile crosses 99 % of it
-    // (linear interpolation between bands), against the same crossing of the exact profile,
-    // s99 = y0 + sqrt(2 mu_B 0.01 u_p / (rho F)).
+namespace {
+
+// Bingham, tau_B = 0.3 tau_w: plug half-width y0 = 0.15 W.
+constexpr double mu_b = 1e-3, tau_w = rho0 * F * W / 2, tau_b = 0.3 * tau_w, plug_half = tau_b / (rho0 * F);
+constexpr double u_plug = rho0 * F * (W / 2 - plug_half) * (W / 2 - plug_half) / (2 * mu_b);
+double bingham_exact(double y) {
+    const double s = std::abs(W / 2 - y);
+    return s <= plug_half ? u_plug : rho0 * F / (2 * mu_b) * (std::pow(W / 2 - plug_half, 2) - std::pow(s - plug_half, 2));
+}
+struct PlugErrors {
+    double speed, width;  // relative errors of the plug speed and of the plug width
+};
+// Plug speed: the largest band speed. Plug width: where the profile crosses 99 % of it (linear
+// interpolation between bands), against the same crossing of the exact profile,
+// s99 = y0 + sqrt(2 mu_B 0.01 u_p / (rho F)).
+PlugErrors plug_errors(const ChannelRun& r) {
     double u_max = 0;
     for (const auto& pt : r.profile) u_max = std::max(u_max, pt.u);
     double crossing = 0;
@@ -128,14 +139,59 @@ TEST_CASE("Bingham channel flow: plug width and plug speed within 5 % of the ana
         }
     }
     const double width = 2 * (W / 2 - crossing);
-    const double width_exact = 2 * (y0 + std::sqrt(2 * mu_b * 0.01 * u_plug / (rho0 * F)));
-    const double speed_error = (u_max - u_plug) / u_plug, width_error = (width - width_exact) / width_exact;
-    std::printf("Bingham channel (tau_B = 0.3 tau_w, cap 20 mu_B, 20 across, t = 1.5 s): plug speed %.4e m/s (exact %.4e, "
-                "error %+.2f %%), plug width (99 %% of the plug speed) %.4e m (exact %.4e, error %+.2f %%), profile L2 "
-                "error %.3e (tolerances 5 %%)\n",
-                u_max, u_plug, 100 * speed_error, width, width_exact, 100 * width_error, r.l2);
-    CHECK(std::abs(speed_error) < 0.05);
-    CHECK(std::abs(width_error) < 0.05);
+    const double width_exact = 2 * (plug_half + std::sqrt(2 * mu_b * 0.01 * u_plug / (rho0 * F)));
+    return {(u_max - u_plug) / u_plug, (width - width_exact) / width_exact};
+}
+shoal::Bingham<shoal::BiViscous> bingham(double cap) {
+    return {.mu_b = mu_b, .tau_b = tau_b, .regularisation = {.mu_max = cap * mu_b}};
+}
+
+}  // namespace
+
+// Implicit viscous step, cap 100 mu_B, 40 across, dt <= 0.01 s (the explicit step would need
+// dt = 1.3e-6 s, 1.1e6 steps to 1.5 s; bench/viscous_step_trade.cpp measures the trade).
+// Measured: 40 across, speed -2.3 %, width +1.5 %; 20 across -6.9 %, -1.9 %; 80 across -0.65 %,
+// -0.11 % (cap 1000: -9.8/-3.5/-1.3 % and +9.7/+7.6/+5.3 %: the 99 % width converges slowly).
+TEST_CASE("Bingham channel flow (ISPH, implicit viscous step): plug width and plug speed within 5 % of the analytic solution",
+          "[validation][rheology][channel][implicit]") {
+    const double cap = 100, particles_across = 40;
+    const auto r = run_channel<shoal::Bingham<shoal::BiViscous>, shoal::ImplicitMorrisViscosity, IsphFor>(
+        bingham(cap), 1.5, bingham_exact, particles_across, shoal::AdaptiveTimeStep{.max_dt = 0.01});
+    const auto e = plug_errors(r);
+    std::printf("Bingham channel (ISPH, implicit viscous step, tau_B = 0.3 tau_w, cap %g mu_B, %g across, t = 1.5 s): plug "
+                "speed error %+.2f %%, plug width error %+.2f %% (tolerances 5 %%), profile L2 error %.3e\n",
+                cap, particles_across, 100 * e.speed, 100 * e.width, r.l2);
+    CHECK(std::abs(e.speed) < 0.05);
+    CHECK(std::abs(e.width) < 0.05);
+}
+
+// The implicit step is the explicit one's backward-Euler counterpart: at the explicit step's
+// own dt the two profiles agree to first order in dt, and with one Picard update as well.
+TEST_CASE("implicit and explicit viscous steps agree at the explicit step's dt", "[validation][rheology][channel][implicit]") {
+    const double cap = 20, t_end = 0.05;
+    const double dt = 0.125 * std::pow(1.3 * W / across, 2) * rho0 / (cap * mu_b);
+    const shoal::FixedTimeStep fixed{.dt = dt};
+    const auto explicit_run = run_channel<shoal::Bingham<shoal::BiViscous>, shoal::MorrisViscosity, IsphFor>(
+        bingham(cap), t_end, bingham_exact, across, fixed);
+    const auto implicit_run = run_channel<shoal::Bingham<shoal::BiViscous>, shoal::ImplicitMorrisViscosity, IsphFor>(
+        bingham(cap), t_end, bingham_exact, across, fixed);
+    shoal::ImplicitMorrisViscosity picard;
+    picard.picard_iterations = 1;
+    const auto picard_run = run_channel<shoal::Bingham<shoal::BiViscous>, shoal::ImplicitMorrisViscosity, IsphFor>(
+        bingham(cap), t_end, bingham_exact, across, fixed, picard);
+    double diff = 0, diff_picard = 0, norm = 0;
+    for (std::size_t k = 0; k < explicit_run.profile.size(); ++k) {
+        diff += std::pow(implicit_run.profile[k].u - explicit_run.profile[k].u, 2);
+        diff_picard += std::pow(picard_run.profile[k].u - explicit_run.profile[k].u, 2);
+        norm += std::pow(explicit_run.profile[k].u, 2);
+    }
+    diff = std::sqrt(diff / norm);
+    diff_picard = std::sqrt(diff_picard / norm);
+    std::printf("Bingham channel at t = %.2f s, dt = %.2e s (the explicit limit): implicit vs explicit profile, relative L2 "
+                "difference %.2e; with one Picard update %.2e (tol 1e-2)\n",
+                t_end, dt, diff, diff_picard);
+    CHECK(diff < 1e-2);
+    CHECK(diff_picard < 1e-2);
 }
 
 // The paper's eq. 5 (divergence of tau built from the SPH velocity gradient) on the same flow:

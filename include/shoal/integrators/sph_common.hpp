@@ -114,6 +114,17 @@ public:
         });
     }
 
+    /// \brief Number-density form \f$ \rho_i = m_i \sum_j W_{ij} \f$ (self term included; Hu & Adams
+    /// 2006, J. Comput. Phys. 213): each phase keeps its own density at an interface.
+    void number_density(std::span<const Scalar> mass, std::span<Scalar> rho) const {
+        const Scalar w0 = kernel_.W(Scalar(0), h_);
+        parallel_for(rho.size(), [&](std::size_t i) {
+            Scalar sum = w0;
+            search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar r2) { sum += kernel_.W(std::sqrt(r2), h_); });
+            rho[i] = mass[i] * sum;
+        });
+    }
+
     /// \brief Divergence of position \f$ \nabla\cdot r_i = -\sum_j (m_j/\rho_j)\, r_{ij}\cdot\nabla_i W_{ij} \f$.
     void position_divergence(std::span<const Scalar> mass, std::span<const Scalar> rho, std::span<Scalar> out) const {
         parallel_for(out.size(), [&](std::size_t i) {
@@ -172,6 +183,16 @@ void check_scene(const P& particles, const DomainT& domain) {
         fluid += is_fluid(particles, i);
     }
     if (fluid == 0) throw invalid_argument("shoal: the scene has no fluid particles; valid: at least one");
+}
+
+/// \brief Refuses fluid particles whose phase is not one of the solver's `count` phases.
+template <class P>
+void check_phases(const P& particles, std::size_t count) {
+    const auto phase = particles[field::phase];
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (is_fluid(particles, i) && phase[i] >= count)
+            throw_invalid("phase[" + std::to_string(i) + "]", static_cast<int>(phase[i]),
+                          "0.." + std::to_string(count - 1) + " (the solver's phases)");
 }
 
 }  // namespace detail

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -43,12 +44,14 @@
 #include "shoal/kernels/cubic_spline.hpp"
 #include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/neighbours/cell_list.hpp"
+#include "shoal/operators/implicit_viscosity.hpp"
 #include "shoal/operators/viscosity.hpp"
 #include "shoal/pressure/concepts.hpp"
 #include "shoal/pressure/eigen_solver.hpp"
 #include "shoal/pressure/laplacian.hpp"
 #include "shoal/pressure/source.hpp"
 #include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
 
 namespace shoal {
 
@@ -56,10 +59,12 @@ namespace shoal {
 /// \tparam Dim, Scalar     dimension and floating-point type
 /// \tparam KernelT         kernel template (CubicSpline: the paper's)
 /// \tparam SearchT         neighbour-search template (CellList)
-/// \tparam Rheology        viscosity law (Newtonian)
+/// \tparam Rheology        viscosity law (Newtonian), or `Phases<Laws...>` for several materials
+///                         (rheology/phases.hpp: two-phase sums only when there are two phases)
 /// \tparam PressureSolver  EigenBiCGSTAB<Eigen::IncompleteLUT> (assembled; see eigen_solver.hpp for why ILUT),
 ///                         EigenBiCGSTAB<> (Jacobi) or JacobiRelaxation (explicit)
-/// \tparam Viscous         StressDivergence (the paper's eq. 5) or MorrisViscosity
+/// \tparam Viscous         StressDivergence (the paper's eq. 5), MorrisViscosity, or ImplicitMorrisViscosity
+///                         (backward Euler: no viscous time-step limit)
 /// \tparam Source          DensityInvariantSource (the paper's) or DivergenceFreeSource
 /// \tparam FreeSurface     DensityRatioSurface, PositionDivergenceSurface or NoFreeSurface
 /// \tparam Shifting        NoShifting (the paper's) or FickianShifting
@@ -81,6 +86,7 @@ public:
     using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
     static constexpr int dim = Dim;
     static constexpr const char* name = "isph";
+    static constexpr bool multiphase = phase_count_v<Rheology> > 1;
 
     struct Options {
         SphParameters<Dim, Scalar> sph{};
@@ -94,7 +100,8 @@ public:
         double cfl = 0.2;  ///< C in dt <= C h / |V|max
         void validate() const {
             sph.validate();
-            rheology.validate();
+            PhaseTable<Rheology>{rheology, sph.rho0}.validate();
+            if constexpr (requires { viscous.validate(); }) viscous.validate();
             pressure.validate();
             source.validate();
             free_surface.validate();
@@ -110,6 +117,8 @@ public:
 
     [[nodiscard]] const Options& options() const { return options_; }
     [[nodiscard]] const SolveReport& last_solve() const { return last_solve_; }
+    /// \brief The implicit viscous step's last solve (ImplicitMorrisViscosity only; empty otherwise).
+    [[nodiscard]] const SolveReport& last_viscous_solve() const { return last_viscous_solve_; }
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
 
     /// \brief Stability limits: CFL (C h/|V|max), viscous (0.125 h^2 rho0/mu_max), body force (0.25 sqrt(h/|g|)).
@@ -122,8 +131,8 @@ public:
         for (const auto& body : moving_) vmax = std::max(vmax, static_cast<double>(body.velocity(state.time).norm()));
         TimeStepLimits l;
         if (vmax > 0) l.cfl = options_.cfl * h / vmax;
-        // The law's bound over all shear rates (the paper's Cross law: 1000 mu_B).
-        l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
+        // The laws' bounds over all shear rates (the paper's Cross law: 1000 mu_B).
+        if constexpr (!Viscous::implicit) l.viscous = phases().viscous_limit(h);
         l.body_force = body_force_limit(h, options_.sph.gravity.norm());
         return l;
     }
@@ -133,7 +142,6 @@ public:
         auto& p = state.particles;
         if (!initialised_) initialise(state);
         const auto S_dt = static_cast<Scalar>(dt_in);
-        const Scalar rho0 = options_.sph.rho0;
         const std::size_t n = p.size();
         auto x = p[field::position];
         auto v = p[field::velocity];
@@ -151,13 +159,17 @@ public:
 
         // Step 1: V* = V + g dt (fluid).
         hood_.update(x);
+        set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
+        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
+        // Wall ghost velocities (no-slip) from V(t) for the implicit viscous step: from V* they
+        // would carry the step's g dt, which at a large dt biases even the steady state (a
+        // channel's wall row came out 35 % slow at dt = 0.01 s). The explicit step keeps V*.
+        if constexpr (Viscous::implicit) update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] += S_dt * options_.sph.gravity;
 
         // Step 2: V** = V* + dt (1/rho) div tau, walls giving ghost velocities (no-slip).
-        set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
-        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
-        update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        if constexpr (!Viscous::implicit) update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
         viscous_step(p, S_dt);
 
@@ -167,7 +179,7 @@ public:
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
         move_boundaries(x, x_old, state.time, dt_in);
         hood_.update(x);
-        hood_.summation_density(m, rho);
+        density(m, rho);
         // MorrisLaplacian: the walls' share of rho* is taken at r(t): the wall rows of the
         // pressure system already carry the wall-normal motion (Neumann data), so the source
         // must not count it again. (ConsistentLaplacian differentiates the correction itself.)
@@ -176,16 +188,15 @@ public:
             for (std::size_t i = 0; i < n; ++i)
                 if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
         }
-        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0;
+        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         solve_pressure(p, S_dt);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid_[i]) return;
             vec_type grad = vec_type::Zero();
-            const Scalar pi = P[i] / (rho_force_[i] * rho_force_[i]);
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
-                grad += m[j] * (pi + P[j] / (rho_force_[j] * rho_force_[j])) * g;
+                grad += (grad_self_weight(m, i, j) * P[i] + grad_weight(m, i, j) * P[j]) * g;
             });
             accel_[i] = grad;
         });
@@ -205,30 +216,80 @@ public:
     void initialise(state_type& state) {
         auto& p = state.particles;
         detail::check_scene(p, hood_.domain());
+        detail::check_phases(p, phase_count_v<Rheology>);
         resize_scratch(p.size());
         hood_.update(p[field::position]);
-        hood_.summation_density(p[field::mass], p[field::density]);
+        density(p[field::mass], p[field::density]);
         initialised_ = true;
     }
 
 private:
+    [[nodiscard]] PhaseTable<Rheology> phases() const { return {options_.rheology, options_.sph.rho0}; }
+
+    // rho* by summation: sum_j m_j W_ij with one phase, m_i sum_j W_ij (number density) with several.
+    void density(std::span<const Scalar> m, std::span<Scalar> rho) const {
+        if constexpr (multiphase)
+            hood_.number_density(m, rho);
+        else
+            hood_.summation_density(m, rho);
+    }
+
+    // The pressure gradient G_i = sum_j (grad_self_weight P_i + grad_weight P_j) grad W_ij and the
+    // velocity divergence sum_j div_weight (v_j - v_i).grad W_ij, densities rho_force_. One phase:
+    // m_j (P_i/rho_i^2 + P_j/rho_j^2) and m_j/rho_i. Several phases: the same sums written with
+    // the number density sigma = rho/rho0_i and the reference volume V0_j = m_j/rho0_j,
+    // (V0_j/rho0_i)(P_i/sigma_i^2 + P_j/sigma_j^2) and V0_j/sigma_i (identical for one phase), so a
+    // pressure continuous across an interface acts as grad P / rho0_i on either side (a mass-weighted
+    // m_j/rho_j^2 would not; the volume forms m_j (P_i + P_j)/(rho_i rho_j), m_j/rho_j, which WCSPH
+    // uses, let a still ISPH tank drift at 3e-2 sqrt(gH) even at one density).
+    [[nodiscard]] Scalar grad_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        if constexpr (multiphase) {
+            const Scalar sigma_j = rho_force_[j] / rho0_[j];
+            return m[j] / (rho0_[j] * rho0_[i] * sigma_j * sigma_j);
+        } else {
+            return m[j] / (rho_force_[j] * rho_force_[j]);
+        }
+    }
+    [[nodiscard]] Scalar grad_self_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        if constexpr (multiphase) {
+            const Scalar sigma_i = rho_force_[i] / rho0_[i];
+            return m[j] / (rho0_[j] * rho0_[i] * sigma_i * sigma_i);
+        } else {
+            return m[j] / (rho_force_[i] * rho_force_[i]);
+        }
+    }
+    [[nodiscard]] Scalar div_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        if constexpr (multiphase)
+            return m[j] / rho0_[j] * rho0_[i] / rho_force_[i];
+        else
+            return m[j] / rho_force_[i];
+    }
+
     void resize_scratch(std::size_t n) {
         if (is_fluid_.size() == n && rho_force_.size() == n) return;
         is_fluid_.assign(n, 0);
         rho_force_.assign(n, Scalar(0));
+        rho0_.assign(n, Scalar(0));
         accel_.assign(n, vec_type::Zero());
         viscous_velocity_.assign(n, vec_type::Zero());
         divergence_.assign(n, Scalar(0));
-        kernel_sum_.assign(n, vec_type::Zero());
+        grad_self_.assign(n, vec_type::Zero());
+        div_self_.assign(n, vec_type::Zero());
         unknown_of_.assign(n, -1);
         wall_released_.assign(n, 0);
         consistent_rows_.assign(n, 0);
         walls_.resize(n);
     }
 
+    // Fluid flags and reference densities (walls: sph.rho0, phase 0's).
     void classify(const particles_type& p) {
         const auto kind = p[field::kind];
-        for (std::size_t i = 0; i < p.size(); ++i) is_fluid_[i] = kind[i] == ParticleKind::fluid;
+        const auto phase = p[field::phase];
+        const auto table = phases();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            is_fluid_[i] = kind[i] == ParticleKind::fluid;
+            rho0_[i] = static_cast<Scalar>(is_fluid_[i] ? table.rho0(phase[i]) : options_.sph.rho0);
+        }
     }
 
     // Stage 0: walls at u(t) for the viscous step; 1: u(t + dt/2) while moving; 2: u(t + dt) at the end.
@@ -258,7 +319,7 @@ private:
             if (!is_fluid_[i]) return;
             Scalar sum = 0;
             hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
-                if (!is_fluid_[j]) sum += m[j] * hood_.kernel().W(std::sqrt(r2), hood_.h());
+                if (!is_fluid_[j]) sum += (multiphase ? m[i] : m[j]) * hood_.kernel().W(std::sqrt(r2), hood_.h());
             });
             out[i] = sum;
         });
@@ -272,25 +333,38 @@ private:
             viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
             accel_[i] = vec_type::Zero();
         }
-        const auto& rheology = options_.rheology;
-        auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
+        const auto table = phases();
+        const auto phase = p[field::phase];
+        auto mu_of = [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase[i], gamma_dot); };
+        auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
+            return interphase_viscosity_sum(mu_i, mu_j, !multiphase || phase[i] == phase[j]);
+        };
         auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
-        options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(p[field::mass]), std::span<const vec_type>(viscous_velocity_),
-                             std::span<const Scalar>(rho_force_), std::span<const unsigned char>(is_fluid_), mu_of,
-                             takes_part, options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h(),
-                             std::span<vec_type>(accel_), viscous_scratch_);
-        for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) v[i] += dt * accel_[i];
+        const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
+        const auto mass = std::span<const Scalar>(p[field::mass]);
+        const auto fluid = std::span<const unsigned char>(is_fluid_);
+        if constexpr (Viscous::implicit) {
+            last_viscous_solve_ = options_.viscous.template advance<Rheology::is_newtonian>(
+                hood_, mass, std::span<vec_type>(viscous_velocity_), std::span<const Scalar>(rho_force_), fluid, mu_of, pair_sum,
+                takes_part, eta_sq, dt, viscous_scratch_);
+            for (std::size_t i = 0; i < n; ++i)
+                if (is_fluid_[i]) v[i] = viscous_velocity_[i];
+        } else {
+            options_.viscous.template add<Rheology::is_newtonian>(hood_, mass, std::span<const vec_type>(viscous_velocity_),
+                                                                  std::span<const Scalar>(rho_force_), fluid, mu_of, pair_sum,
+                                                                  takes_part, eta_sq, std::span<vec_type>(accel_), viscous_scratch_);
+            for (std::size_t i = 0; i < n; ++i)
+                if (is_fluid_[i]) v[i] += dt * accel_[i];
+        }
     }
 
     void flag_free_surface(particles_type& p) {
         auto surface = p[field::free_surface];
         const auto rho = p[field::density];
-        const Scalar rho0 = options_.sph.rho0;
         if constexpr (FreeSurface::needs_position_divergence)
             hood_.position_divergence(p[field::mass], std::span<const Scalar>(rho_force_), std::span<Scalar>(divergence_));
         for (std::size_t i = 0; i < p.size(); ++i)
-            surface[i] = is_fluid_[i] && options_.free_surface.template is_surface<Dim>(rho[i] / rho0, divergence_[i]);
+            surface[i] = is_fluid_[i] && options_.free_surface.template is_surface<Dim>(rho[i] / rho0_[i], divergence_[i]);
     }
 
     void solve_pressure(particles_type& p, Scalar dt) {
@@ -299,7 +373,6 @@ private:
         const auto v = p[field::velocity];
         const auto surface = p[field::free_surface];
         auto P = p[field::pressure];
-        const Scalar rho0 = options_.sph.rho0;
         const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
 
         // Which fluid rows use the consistent operator: all of them, or (only_near_surface) the
@@ -331,9 +404,9 @@ private:
                 const bool consistent = consistent_rows_[i] != 0;
                 hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
                     const vec_type vj = is_fluid_[j] || consistent ? v[j] : vec_type(v_then[j] + gravity_dt);
-                    div -= m[j] * (v[i] - vj).dot(g);
+                    div -= div_weight(m, i, j) * (v[i] - vj).dot(g);
                 });
-                divergence_[i] = div / rho_force_[i];
+                divergence_[i] = div;
             });
         }
         // Unknowns: fluid off the free surface, and walls with fluid in reach. MorrisLaplacian: a
@@ -346,12 +419,17 @@ private:
         const auto kernel = hood_.kernel();
         const Scalar h = hood_.h();
         if constexpr (Laplacian::consistent) {
-            // s_i = sum_j m_j grad W_ij, so that G_i = P_i s_i / rho_i^2 + sum_k P_k m_k grad W_ik / rho_k^2.
+            // G_i = P_i c_i + sum_k grad_weight(i,k) P_k grad W_ik with c_i = sum_k grad_self_weight(i,k) grad W_ik,
+            // and div_i(u) = d_i . u_i - sum_j div_weight(i,j) grad W_ij . u_j with d_i = sum_j div_weight(i,j) grad W_ij.
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-                vec_type sum = vec_type::Zero();
+                vec_type c = vec_type::Zero(), d = vec_type::Zero();
                 if (is_fluid_[i])
-                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) { sum += m[j] * g; });
-                kernel_sum_[i] = sum;
+                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                        c += grad_self_weight(m, i, j) * g;
+                        d += div_weight(m, i, j) * g;
+                    });
+                grad_self_[i] = c;
+                div_self_[i] = d;
             });
         }
         vector_x b, x;
@@ -383,7 +461,7 @@ private:
             for (std::size_t k = 0; k < nu; ++k) {
                 const std::size_t i = particle_of_[k];
                 b[static_cast<Eigen::Index>(k)] = k == pinned ? Scalar(0)
-                                                  : is_fluid_[i] ? -options_.source(rho_force_[i], rho0, divergence_[i], dt)
+                                                  : is_fluid_[i] ? -options_.source(rho_force_[i], rho0_[i], divergence_[i], dt)
                                                                  : walls_.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
             }
@@ -403,8 +481,7 @@ private:
                 if (is_fluid_[i]) {
                     Scalar diag = 0;
                     hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                        const Scalar rs = rho_force_[i] + rho_force_[j];
-                        const Scalar a = -Scalar(8) * m[j] / (rs * rs) * rij.dot(g) / (r * r + eta_sq);  // > 0
+                        const Scalar a = morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);  // > 0
                         diag += a;
                         if (unknown_of_[j] >= 0) emit(static_cast<std::size_t>(unknown_of_[j]), -a);
                     });
@@ -440,6 +517,19 @@ private:
             P[i] = unknown_of_[i] >= 0 ? x[static_cast<Eigen::Index>(unknown_of_[i])] : Scalar(0);
     }
 
+    // The Morris-Laplacian pair coefficient (times r_ij.grad W_ij < 0 it is positive): -8 m_j/(rho_i+rho_j)^2
+    // with one phase; with several, in number densities (see grad_weight), -8 V0_j/(sigma_i+sigma_j)^2
+    // times 2/(rho0_i + rho0_j), the inverse of the pair's mean reference density.
+    [[nodiscard]] Scalar morris_coefficient(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        if constexpr (multiphase) {
+            const Scalar ss = rho_force_[i] / rho0_[i] + rho_force_[j] / rho0_[j];
+            return -Scalar(16) * m[j] / (rho0_[j] * ss * ss * (rho0_[i] + rho0_[j]));
+        } else {
+            const Scalar rs = rho_force_[i] + rho_force_[j];
+            return -Scalar(8) * m[j] / (rs * rs);
+        }
+    }
+
     // Row of -div(G) at fluid particle i (ConsistentLaplacian), G_j = 0 on walls; entries on
     // the same column are merged before they are emitted (a per-thread dense accumulator).
     template <class Emit>
@@ -460,26 +550,25 @@ private:
         if (lambda > Scalar(0)) {
             const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                const Scalar rs = rho_force_[i] + rho_force_[j];
-                const Scalar a = -lambda * Scalar(8) * m[j] / (rs * rs) * rij.dot(g) / (r * r + eta_sq);
+                const Scalar a = lambda * morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
                 add(i, a);
                 add(j, -a);
             });
         }
-        const Scalar inv_rho_i = (Scalar(1) - lambda) / rho_force_[i];
-        const vec_type& s_i = kernel_sum_[i];
-        // (1/rho_i) s_i . G_i
-        add(i, inv_rho_i * s_i.squaredNorm() / (rho_force_[i] * rho_force_[i]));
+        const Scalar weight = Scalar(1) - lambda;
+        const vec_type d_i = weight * div_self_[i];
+        // d_i . G_i
+        add(i, d_i.dot(grad_self_[i]));
         hood_.for_each_neighbour(i, [&](std::size_t k, const vec_type&, Scalar, const vec_type& g) {
-            add(k, inv_rho_i * m[k] * s_i.dot(g) / (rho_force_[k] * rho_force_[k]));
+            add(k, grad_weight(m, i, k) * d_i.dot(g));
         });
-        // -(1/rho_i) sum_j m_j grad W_ij . G_j over moving (fluid) neighbours j
+        // -sum_j div_weight(i,j) grad W_ij . G_j over moving (fluid) neighbours j
         hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& gij) {
             if (!is_fluid_[j]) return;
-            const vec_type w = inv_rho_i * m[j] * gij;
-            add(j, -w.dot(kernel_sum_[j]) / (rho_force_[j] * rho_force_[j]));
+            const vec_type w = weight * div_weight(m, i, j) * gij;
+            add(j, -w.dot(grad_self_[j]));
             hood_.for_each_neighbour(j, [&](std::size_t k, const vec_type&, Scalar, const vec_type& gjk) {
-                add(k, -m[k] * w.dot(gjk) / (rho_force_[k] * rho_force_[k]));
+                add(k, -grad_weight(m, j, k) * w.dot(gjk));
             });
         });
         std::sort(touched.begin(), touched.end());
@@ -514,11 +603,11 @@ private:
     Neighbourhood_t hood_;
     std::vector<MovingBoundary<Dim, Scalar>> moving_;
     WallState<Dim, Scalar> walls_;
-    SolveReport last_solve_;
+    SolveReport last_solve_, last_viscous_solve_;
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
-    std::vector<Scalar> rho_force_, divergence_, wall_part_, wall_part_now_;
-    std::vector<vec_type> accel_, viscous_velocity_, kernel_sum_;
+    std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_;
+    std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
     std::vector<unsigned char> wall_released_, consistent_rows_;

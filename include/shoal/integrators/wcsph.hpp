@@ -13,10 +13,17 @@
 /// extrapolated from the fluid (Adami, Hu & Adams 2012) and density from the inverse equation
 /// of state. Time integration: the symplectic predictor-corrector of DualSPHysics (Crespo et
 /// al. 2015, Comput. Phys. Commun. 187), two rate evaluations per step.
+///
+/// Several phases (`Rheology = Phases<...>`, rheology/phases.hpp): each phase has its own
+/// rho0 and Tait stiffness \f$ B_k = c_0^2\rho_{0,k}/\gamma \f$ (one c0); continuity takes the
+/// volume form \f$ d\rho_i/dt = \rho_i\sum_j (m_j/\rho_j)(v_i - v_j)\cdot\nabla_i W_{ij} \f$, the
+/// pressure term \f$ m_j (P_i + P_j)/(\rho_i\rho_j) \f$, density diffusion acts within a phase
+/// only (Colagrossi & Landrini 2003, J. Comput. Phys. 191), and viscosities meet by their harmonic mean.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -32,6 +39,7 @@
 #include "shoal/neighbours/cell_list.hpp"
 #include "shoal/operators/viscosity.hpp"
 #include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
 
 namespace shoal {
 
@@ -39,6 +47,8 @@ namespace shoal {
 template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
           template <int, class> class SearchT = CellList, class Rheology = Newtonian, class Viscous = MorrisViscosity>
 class WCSPH {
+    static_assert(!Viscous::implicit, "shoal: the implicit viscous step is a ThreeStepISPH policy (WCSPH's step has no viscous sub-step)");
+
 public:
     using kernel_type = KernelT<Dim, Scalar>;
     using search_type = SearchT<Dim, Scalar>;
@@ -50,6 +60,7 @@ public:
     using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
     static constexpr int dim = Dim;
     static constexpr const char* name = "wcsph";
+    static constexpr bool multiphase = phase_count_v<Rheology> > 1;
 
     struct Options {
         SphParameters<Dim, Scalar> sph{};
@@ -65,7 +76,7 @@ public:
         [[nodiscard]] double c0() const { return sound_speed > 0 ? sound_speed : 10 * max_velocity; }
         void validate() const {
             sph.validate();
-            rheology.validate();
+            PhaseTable<Rheology>{rheology, sph.rho0}.validate();
             require_non_negative("max_velocity", max_velocity);
             require_non_negative("sound_speed", sound_speed);
             if (!(c0() > 0)) throw_invalid("sound_speed", sound_speed, "> 0 (or give max_velocity > 0)");
@@ -83,31 +94,42 @@ public:
 
     [[nodiscard]] const Options& options() const { return options_; }
 
-    /// \brief Tait pressure of density rho.
-    [[nodiscard]] Scalar pressure_of(Scalar rho) const {
-        const auto rho0 = options_.sph.rho0;
-        return stiffness() * (static_cast<Scalar>(std::pow(rho / rho0, options_.gamma)) - Scalar(1));
+    /// \brief Tait pressure of density rho in phase `phase` (walls: phase 0).
+    [[nodiscard]] Scalar pressure_of(Scalar rho, std::uint8_t phase = 0) const {
+        const auto rho0 = reference_density(phase);
+        return stiffness(phase) * (static_cast<Scalar>(std::pow(rho / rho0, options_.gamma)) - Scalar(1));
     }
     /// \brief Inverse of the equation of state.
-    [[nodiscard]] Scalar density_of(Scalar p) const {
-        const Scalar ratio = std::max(p / stiffness() + Scalar(1), Scalar(1e-3));
-        return options_.sph.rho0 * static_cast<Scalar>(std::pow(ratio, 1.0 / options_.gamma));
+    [[nodiscard]] Scalar density_of(Scalar p, std::uint8_t phase = 0) const {
+        const Scalar ratio = std::max(p / stiffness(phase) + Scalar(1), Scalar(1e-3));
+        return reference_density(phase) * static_cast<Scalar>(std::pow(ratio, 1.0 / options_.gamma));
     }
-    [[nodiscard]] Scalar stiffness() const {
+    /// \brief Tait stiffness B = c0^2 rho0 / gamma of a phase.
+    [[nodiscard]] Scalar stiffness(std::uint8_t phase = 0) const {
         const double c0 = options_.c0();
-        return static_cast<Scalar>(c0 * c0 * options_.sph.rho0 / options_.gamma);
+        return static_cast<Scalar>(c0 * c0 * reference_density(phase) / options_.gamma);
+    }
+    [[nodiscard]] Scalar reference_density(std::uint8_t phase) const {
+        return static_cast<Scalar>(PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.rho0(phase));
     }
 
-    /// \brief Sets pressure and density of fluid particles to the hydrostatic state below `surface_level`.
-    void set_hydrostatic(state_type& state, Scalar surface_level) const {
+    /// \brief Sets the pressure of every fluid particle to `pressure_at(x)` (Pa) and its density
+    /// to the equation of state's inverse in its phase.
+    template <class PressureAt>
+    void set_pressure(state_type& state, PressureAt&& pressure_at) const {
         auto& p = state.particles;
-        const Scalar g = -options_.sph.gravity[Dim - 1];
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (!detail::is_fluid(p, i)) continue;
-            const Scalar depth = std::max(Scalar(0), surface_level - p[field::position][i][Dim - 1]);
-            p[field::pressure][i] = options_.sph.rho0 * g * depth;
-            p[field::density][i] = density_of(p[field::pressure][i]);
+            p[field::pressure][i] = static_cast<Scalar>(pressure_at(p[field::position][i]));
+            p[field::density][i] = density_of(p[field::pressure][i], p[field::phase][i]);
         }
+    }
+
+    /// \brief Sets pressure and density of fluid particles to the hydrostatic state of phase 0
+    /// below `surface_level`.
+    void set_hydrostatic(state_type& state, Scalar surface_level) const {
+        const Scalar g = -options_.sph.gravity[Dim - 1], rho0 = options_.sph.rho0;
+        set_pressure(state, [&](const vec_type& x) { return rho0 * g * std::max(Scalar(0), surface_level - x[Dim - 1]); });
     }
 
     /// \brief Acoustic CFL (cfl h/(c0 + |v|max)), viscous (0.125 h^2 rho0/mu) and body-force
@@ -123,8 +145,8 @@ public:
         }
         TimeStepLimits l;
         l.cfl = options_.cfl * h / (options_.c0() + vmax);
-        // The law's bound over all shear rates (the paper's Cross law: 1000 mu_B).
-        l.viscous = viscous_limit(h, options_.sph.rho0, options_.rheology.max_viscosity());
+        // The laws' bounds over all shear rates (the paper's Cross law: 1000 mu_B).
+        l.viscous = PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.viscous_limit(h);
         l.body_force = body_force_limit(h, amax);
         return l;
     }
@@ -172,7 +194,7 @@ public:
         set_boundary_velocity(p, state.time + dt_in, dt_in);
         auto P = p[field::pressure];
         for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) P[i] = pressure_of(rho[i]);
+            if (is_fluid_[i]) P[i] = pressure_of(rho[i], phase_[i]);
         state.time += dt_in;
         ++state.step;
     }
@@ -180,13 +202,18 @@ public:
     void initialise(state_type& state) {
         auto& p = state.particles;
         detail::check_scene(p, hood_.domain());
+        detail::check_phases(p, phase_count_v<Rheology>);
         const std::size_t n = p.size();
         is_fluid_.assign(n, 0);
-        for (std::size_t i = 0; i < n; ++i) is_fluid_[i] = detail::is_fluid(p, i);
+        phase_.assign(n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            is_fluid_[i] = detail::is_fluid(p, i);
+            if (is_fluid_[i]) phase_[i] = p[field::phase][i];
+        }
         for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i] && !(p[field::density][i] > 0)) p[field::density][i] = options_.sph.rho0;
+            if (is_fluid_[i] && !(p[field::density][i] > 0)) p[field::density][i] = reference_density(phase_[i]);
         for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i]);
+            if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i], phase_[i]);
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
         initialised_ = true;
@@ -227,7 +254,7 @@ private:
         auto drho = p[field::density_rate];
         hood_.update(x);
         for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) P[i] = pressure_of(rho[i]);
+            if (is_fluid_[i]) P[i] = pressure_of(rho[i], phase_[i]);
         // Walls: pressure extrapolated from the fluid, density from the inverse equation of state.
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho), walls_);
         Neighbourhood_t::parallel_for(n, [&](std::size_t w) {
@@ -257,14 +284,15 @@ private:
             const Scalar pi = P[i] / (rho[i] * rho[i]);
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& gw) {
                 const vec_type vij = v[i] - v[j];
-                rate += m[j] * vij.dot(gw);
-                if (delta > 0 && is_fluid_[j]) {
+                // One phase: m_j v_ij.grad W; several: rho_i (m_j/rho_j) v_ij.grad W (volume form).
+                rate += (multiphase ? rho[i] / rho[j] : Scalar(1)) * m[j] * vij.dot(gw);
+                if (delta > 0 && is_fluid_[j] && (!multiphase || phase_[i] == phase_[j])) {
                     // Fourtakas et al. (2019): diffuse only the non-hydrostatic part of rho_j - rho_i.
-                    const Scalar rho_h = hydrostatic_density_difference(-rij);
+                    const Scalar rho_h = hydrostatic_density_difference(-rij, phase_[i]);
                     rate += delta * h * c0 * Scalar(2) * m[j] / rho[j] * (rho[j] - rho[i] - rho_h) * (-rij.dot(gw)) /
                             (r * r + eta_sq);
                 }
-                Scalar pij = pi + P[j] / (rho[j] * rho[j]);
+                Scalar pij = multiphase ? (P[i] + P[j]) / (rho[i] * rho[j]) : pi + P[j] / (rho[j] * rho[j]);
                 const Scalar vr = vij.dot(rij);
                 if (vr < 0) pij += -alpha * c0 * h * vr / (Scalar(0.5) * (rho[i] + rho[j]) * (r * r + eta_sq));
                 acc -= m[j] * pij * gw;
@@ -277,19 +305,23 @@ private:
         for (std::size_t i = 0; i < n; ++i) viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
         const auto& rheology = options_.rheology;
         if (rheology.max_viscosity() > 0) {
-            auto mu_of = [&rheology](std::size_t, Scalar gamma_dot) { return rheology.viscosity(gamma_dot); };
+            const PhaseTable<Rheology> table{rheology, options_.sph.rho0};
+            auto mu_of = [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase_[i], gamma_dot); };
+            auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
+                return interphase_viscosity_sum(mu_i, mu_j, !multiphase || phase_[i] == phase_[j]);
+            };
             auto takes_part = [&](std::size_t j) { return no_slip || is_fluid_[j] != 0; };
-            options_.viscous.template add<Rheology::is_newtonian>(hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_),
-                                 std::span<const Scalar>(rho), std::span<const unsigned char>(is_fluid_), mu_of, takes_part,
-                                 eta_sq, a, viscous_scratch_);
+            options_.viscous.template add<Rheology::is_newtonian>(
+                hood_, std::span<const Scalar>(m), std::span<const vec_type>(viscous_velocity_), std::span<const Scalar>(rho),
+                std::span<const unsigned char>(is_fluid_), mu_of, pair_sum, takes_part, eta_sq, a, viscous_scratch_);
         }
     }
 
     // rho0 ((1 + rho0 g.(x_j - x_i) / B)^(1/gamma) - 1): the hydrostatic density of j relative to i
     // (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190).
-    [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji) const {
-        const Scalar rho0 = options_.sph.rho0;
-        const Scalar ratio = Scalar(1) + rho0 * options_.sph.gravity.dot(x_ji) / stiffness();
+    [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji, std::uint8_t phase) const {
+        const Scalar rho0 = reference_density(phase);
+        const Scalar ratio = Scalar(1) + rho0 * options_.sph.gravity.dot(x_ji) / stiffness(phase);
         return rho0 * (static_cast<Scalar>(std::pow(std::max(ratio, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
     }
 
@@ -299,6 +331,7 @@ private:
     WallState<Dim, Scalar> walls_;
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
+    std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
     std::vector<vec_type> viscous_velocity_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };

@@ -5,7 +5,9 @@
 /// Both add \f$ (1/\rho)\nabla\cdot\tau \f$ to an acceleration array. Inputs: the velocity that
 /// enters the viscous sums (fluid velocity; ghost velocity on no-slip walls), the density used
 /// in force terms, and `mu_of(i, gamma_dot)`, the effective viscosity of particle i (a constant
-/// for a Newtonian fluid, so a Newtonian scene stores no viscosity array). Particles for which
+/// for a Newtonian fluid, so a Newtonian scene stores no viscosity array), and
+/// `pair_sum(i, j, mu_i, mu_j)`, the viscosity sum of a pair (mu_i + mu_j within a phase; see
+/// rheology/phases.hpp across phases). Particles for which
 /// `takes_part(j)` is false (walls under free slip) are left out of the sums. `scratch` holds
 /// the per-particle values of the two-pass operators (ViscousScratch).
 
@@ -26,6 +28,39 @@ struct ViscousScratch {
     std::vector<S> mu;             ///< effective viscosity (Morris form)
 };
 
+namespace detail {
+
+/// \brief mu_i = mu_of(i, gamma_dot_i) for every fluid particle (0 for walls), with the shear
+/// rate from the SPH velocity gradient (correction `correction`) over fluid neighbours only:
+/// wall ghost velocities are built for the Laplacian, not for gradients (with them the wall
+/// shear rate comes out 30 % low in a channel), and the correction makes that one-sided gradient
+/// exact for linear fields. A Newtonian law skips the gradient.
+template <bool newtonian, class Hood, class S, int Dim, class MuOf, class Correction>
+void particle_viscosities(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
+                          std::span<const unsigned char> is_fluid, MuOf&& mu_of, const Correction& correction,
+                          std::vector<S>& mu) {
+    const std::size_t n = is_fluid.size();
+    mu.assign(n, S(0));
+    auto fluid = [&](std::size_t j) { return is_fluid[j] != 0; };
+    Hood::parallel_for(n, [&](std::size_t i) {
+        if (!is_fluid[i]) return;
+        S gamma_dot = 0;
+        if constexpr (!newtonian)
+            gamma_dot = shear_rate(strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, fluid, correction)));
+        mu[i] = mu_of(i, gamma_dot);
+    });
+}
+
+/// \brief Morris's pair coefficient \f$ c_{ij} = m_j(\mu_i+\mu_j)\, r_{ij}\cdot\nabla_i W_{ij} / (\rho_i\rho_j(r_{ij}^2+\eta^2)) \f$
+/// (negative), with the viscosity sum `mu_sum`: a_i = sum_j c_ij (v_i - v_j).
+template <class S, int Dim>
+[[nodiscard]] inline S morris_coefficient(S m_j, S mu_sum, S rho_i, S rho_j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g,
+                                          S eta_sq) {
+    return m_j * mu_sum * rij.dot(g) / (rho_i * rho_j * (r * r + eta_sq));
+}
+
+}  // namespace detail
+
 /// \brief Morris, Fox & Zhu (1997, J. Comput. Phys. 136) viscous term:
 /// \f$ a_i \mathrel{+}= \sum_j \frac{m_j(\mu_i+\mu_j)\, r_{ij}\cdot\nabla_i W_{ij}}{\rho_i\rho_j(r_{ij}^2+\eta^2)} (v_i - v_j) \f$.
 /// Cheap (one pass) and second order for Newtonian fluid. For a shear-dependent law
@@ -36,36 +71,24 @@ struct ViscousScratch {
 template <class Correction = KernelGradientCorrection>
 struct BasicMorrisViscosity {
     static constexpr const char* name = "morris";
+    static constexpr bool implicit = false;
     Correction correction{};
 
-    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
+    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class PairSum, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
-             std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S eta_sq,
-             std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
+             std::span<const unsigned char> is_fluid, MuOf&& mu_of, PairSum&& pair_sum, TakesPart&& takes_part,
+             S eta_sq, std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
         const std::size_t n = accel.size();
-        // mu of every fluid particle, once. The shear
-        // rate uses fluid neighbours only: wall ghost velocities are built for the Laplacian, not
-        // for gradients (with them the wall shear rate comes out 30 % low in a channel), and the
-        // correction makes that one-sided gradient exact for linear fields. A wall neighbour
-        // takes the fluid particle's viscosity.
         auto& mu = scratch.mu;
-        mu.resize(n);
-        auto fluid = [&](std::size_t j) { return is_fluid[j] != 0; };
-        Hood::parallel_for(n, [&](std::size_t i) {
-            if (!is_fluid[i]) return;
-            S gamma_dot = 0;
-            if constexpr (!newtonian)
-                gamma_dot = shear_rate(strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, fluid, correction)));
-            mu[i] = mu_of(i, gamma_dot);
-        });
+        detail::particle_viscosities<newtonian>(hood, mass, v, rho, is_fluid, mu_of, correction, mu);
         Hood::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid[i]) return;
             const S mu_i = mu[i];
             Vec<S, Dim> sum = Vec<S, Dim>::Zero();
             hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g) {
                 if (!takes_part(j)) return;
-                const S mu_j = is_fluid[j] ? mu[j] : mu_i;
-                const S coeff = mass[j] * (mu_i + mu_j) * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
+                const S mu_sum = is_fluid[j] ? pair_sum(i, j, mu_i, mu[j]) : mu_i + mu_i;
+                const S coeff = detail::morris_coefficient(mass[j], mu_sum, rho[i], rho[j], rij, r, g, eta_sq);
                 sum += coeff * (v[i] - v[j]);
             });
             accel[i] += sum;
@@ -87,12 +110,13 @@ using MorrisViscosity = BasicMorrisViscosity<KernelGradientCorrection>;
 template <class Correction = NoGradientCorrection>
 struct BasicStressDivergence {
     static constexpr const char* name = "stress-divergence";
+    static constexpr bool implicit = false;
     Correction correction{};
 
-    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class TakesPart>
+    template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class PairSum, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
-             std::span<const unsigned char> is_fluid, MuOf&& mu_of, TakesPart&& takes_part, S /*eta_sq*/,
-             std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
+             std::span<const unsigned char> is_fluid, MuOf&& mu_of, PairSum&& /*pair_sum*/, TakesPart&& takes_part,
+             S /*eta_sq*/, std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
         using M = Mat<S, Dim>;
         auto& tau = scratch.tau;
         const std::size_t n = accel.size();

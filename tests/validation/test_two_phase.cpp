@@ -1,0 +1,137 @@
+// Two-phase still tank: a layer of sand (the paper's Cross law, 2000 kg/m^3) under water, in
+// a walled box. After settling, the pressure must be the layered column's hydrostatic value
+// rho_w g (H - y) above the interface and rho_w g H_w + rho_s g (y_s - y) below it, within 2 % of
+// the bottom pressure (continuous across the interface: the rows next to it are checked on
+// their own), and the interface must stay put (no particle of one phase on the other side,
+// the sand's top row within dx/10 of where it started). For WCSPH and for ISPH (ConsistentISPH).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace {
+using V = shoal::Vec<double, 2>;
+using WaterSand = shoal::Phases<shoal::Newtonian, shoal::Cross>;
+constexpr double g = 9.81, rho_w = 1000, rho_s = shoal::default_sand_density;
+
+struct TwoPhaseErrors {
+    double pressure = 0;           // max |P - P_exact| / P_bottom, deeper than 0.1 H_w below the surface
+    double interface_pressure = 0; // the same over the rows within 1.5 dx of the interface
+    double sand_top_shift = 0;     // |mean y of the sand's top row - its start| / dx
+    int crossed = 0;               // particles more than dx/2 on the wrong side of the interface
+    double speed = 0;              // max |v| / sqrt(g H) at t_end
+    bool finite = true;            // every position, velocity and pressure finite
+    std::size_t steps = 0;
+};
+
+template <class Solver>
+constexpr bool is_incompressible = !requires(Solver& s, typename Solver::state_type& st) { s.set_hydrostatic(st, 1.0); };
+
+// Box `width` wide, sand `sand` thick under `water` of water, spacing dx; `steps` > 0 runs that
+// many steps (of the adaptive dt, or `fixed_dt` when > 0) instead of up to t_end.
+template <class Solver>
+TwoPhaseErrors settle(typename Solver::Options o, double width, double sand, double water, double t_end,
+                      std::size_t steps = 0, double fixed_dt = 0) {
+    typename Solver::state_type state;
+    const double dx = o.sph.dx, depth = sand + water;
+    using K = typename Solver::kernel_type;
+    constexpr bool incompressible = is_incompressible<Solver>;
+    auto mass_of = [&](double rho0) { return incompressible ? shoal::lattice_mass<K>(dx, o.sph.h(), rho0) : 0.0; };
+    const int layers = incompressible ? shoal::wall_layers_for<K>(o.sph.h_over_dx) : 3;
+    auto& p = state.particles;
+    shoal::add_fluid_block(p, V(0, 0), V(width, sand), dx, rho_s, 1, mass_of(rho_s));
+    shoal::add_fluid_block(p, V(0, sand), V(width, depth), dx, rho_w, 0, mass_of(rho_w));
+    shoal::add_wall_box(p, V(0, 0), V(width, depth + 0.05), dx, layers, rho_w, true, mass_of(rho_w));
+    auto exact = [&](const V& x) {
+        return x[1] >= sand ? rho_w * g * (depth - x[1]) : rho_w * g * water + rho_s * g * (sand - x[1]);
+    };
+    Solver solver(o);
+    if constexpr (!incompressible) solver.set_pressure(state, exact);
+    const auto x = p[shoal::field::position];
+    const auto phase = p[shoal::field::phase];
+    const auto kind = p[shoal::field::kind];
+    auto is_fluid = [&](std::size_t i) { return kind[i] == shoal::ParticleKind::fluid; };
+    auto sand_top_row = [&] {
+        double sum = 0;
+        int count = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (is_fluid(i) && phase[i] == 1 && x[i][1] > sand - dx) {
+                sum += x[i][1];
+                ++count;
+            }
+        return count > 0 ? sum / count : 0.0;
+    };
+    const double top0 = sand_top_row();
+    while (steps > 0 ? state.step < steps : state.time < t_end - 1e-12) {
+        const double dt = fixed_dt > 0 ? fixed_dt : shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
+        solver.step(state, dt);
+    }
+    TwoPhaseErrors e;
+    e.steps = state.step;
+    const double p_bottom = rho_w * g * water + rho_s * g * sand;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        e.finite = e.finite && x[i].allFinite() && p[shoal::field::velocity][i].allFinite() &&
+                   std::isfinite(p[shoal::field::pressure][i]);
+        if (!is_fluid(i)) continue;
+        e.speed = std::max(e.speed, p[shoal::field::velocity][i].norm() / std::sqrt(g * depth));
+        const bool wrong_side = phase[i] == 1 ? x[i][1] > sand + 0.5 * dx : x[i][1] < sand - 0.5 * dx;
+        e.crossed += wrong_side;
+        if (depth - x[i][1] < 0.1 * water) continue;
+        const double err = std::abs(p[shoal::field::pressure][i] - exact(x[i])) / p_bottom;
+        e.pressure = std::max(e.pressure, err);
+        if (std::abs(x[i][1] - sand) < 1.5 * dx) e.interface_pressure = std::max(e.interface_pressure, err);
+    }
+    e.sand_top_shift = std::abs(sand_top_row() - top0) / dx;
+    return e;
+}
+
+template <class Solver>
+typename Solver::Options water_over_sand(double dx, double mu0_factor = 1000) {
+    typename Solver::Options o;
+    o.sph.dx = dx;
+    o.rheology = WaterSand{{shoal::Newtonian{1e-3}, rho_w}, {shoal::Cross::paper(0.1, 250, mu0_factor), rho_s}};
+    if constexpr (!is_incompressible<Solver>) {
+        o.max_velocity = std::sqrt(2 * g * 0.4);
+        o.alpha = 0.1;
+    }
+    return o;
+}
+
+void print(const char* what, const TwoPhaseErrors& e) {
+    std::printf("%s: %zu steps, max pressure error %.3e P_bottom (tol 2e-2), at the interface %.3e (tol 2e-2), "
+                "sand top row moved %.3f dx (tol 0.1), %d particles across the interface (tol 0), max speed %.3e sqrt(gH)%s\n",
+                what, e.steps, e.pressure, e.interface_pressure, e.sand_top_shift, e.crossed, e.speed,
+                e.finite ? "" : ", NON-FINITE values");
+}
+
+void check_still(const TwoPhaseErrors& e) {
+    CHECK(e.finite);
+    CHECK(e.pressure < 0.02);
+    CHECK(e.interface_pressure < 0.02);
+    CHECK(e.sand_top_shift < 0.1);
+    CHECK(e.crossed == 0);
+}
+
+}  // namespace
+
+TEST_CASE("Two-phase still tank, WCSPH: layered hydrostatic pressure, the interface stays", "[validation][wcsph][two-phase]") {
+    using Solver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, WaterSand>;
+    const auto e = settle<Solver>(water_over_sand<Solver>(0.01), 0.2, 0.2, 0.2, 1.0);
+    print("WCSPH two-phase tank (0.2 m Cross sand, 2000 kg/m^3, under 0.2 m water, dx 0.01, 1 s)", e);
+    check_still(e);
+}
+
+TEST_CASE("Two-phase still tank, ISPH: layered hydrostatic pressure, the interface stays", "[validation][isph][two-phase]") {
+    using Solver = shoal::ConsistentISPH<2, double, shoal::QuinticSpline, WaterSand>;
+    const auto e = settle<Solver>(water_over_sand<Solver>(0.01), 0.2, 0.2, 0.2, 1.0);
+    print("ISPH two-phase tank (0.2 m Cross sand, 2000 kg/m^3, under 0.2 m water, dx 0.01, 1 s)", e);
+    check_still(e);
+}
