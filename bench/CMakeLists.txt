@@ -13,6 +13,9 @@ else()
   message(WARNING "nanoflann.hpp not found (Debian package libnanoflann-dev): the peer benchmark is left out")
 endif()
 
+add_executable(viscous_step_trade viscous_step_trade.cpp)
+target_link_libraries(viscous_step_trade PRIVATE shoal::shoal shoal_warnings)
+
 # Benchmarks are built with the tests but never run as timed tests; run them by hand:
-#   build/bench/bench_kernels   build/bench/bench_neighbours
-add_custom_target(bench DEPENDS bench_kernels bench_neighbours)
+#   build/bench/bench_kernels   build/bench/bench_neighbours   build/bench/viscous_step_trade
+add_custom_target(bench DEPENDS bench_kernels bench_neighbours viscous_step_trade)

@@ -15,13 +15,13 @@ shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_ker
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp)
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp)
 shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp integrators/test_reproducibility.cpp)
-shoal_add_test_suite(test_rheology rheology/test_laws.cpp operators/test_shear_rate.cpp)
+shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp operators/test_shear_rate.cpp)
 
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
-    validation/test_two_phase.cpp)
+    validation/test_two_phase.cpp validation/test_yield_collapse.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()
