@@ -36,6 +36,7 @@
 #include "shoal/rheology/phases.hpp"
 #include "shoal/rheology/power_law.hpp"
 #include "shoal/run.hpp"
+#include "shoal/scenes/beach.hpp"
 #include "shoal/scenes/channel.hpp"
 #include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"

@@ -79,21 +79,26 @@ double power_law_exact(double y, double k, double n) {
     return n / (n + 1) * std::pow(rho0 * F / k, 1 / n) * (std::pow(W / 2, e) - std::pow(s, e));
 }
 
-ChannelRun run_power_law(double n, double k, double mu_max, double t_end) {
+// WCSPH with the explicit step at 20 across, or (implicit) ISPH with the implicit viscous step.
+ChannelRun run_power_law(double n, double k, double mu_max, double t_end, bool implicit = false, double particles_across = across) {
     const shoal::PowerLaw law{.k = k, .n = n, .mu_max = mu_max};
-    const auto r = run_channel(law, t_end, [&](double y) { return power_law_exact(y, k, n); });
-    std::printf("power law n = %.1f (k = %g Pa s^n), %g across, t = %.1f s: profile L2 error %.3e (tol 2e-2)\n", n, k, across,
-                t_end, r.l2);
+    auto exact = [&](double y) { return power_law_exact(y, k, n); };
+    const auto r = implicit ? run_channel<shoal::PowerLaw, shoal::ImplicitMorrisViscosity, IsphFor>(
+                                  law, t_end, exact, particles_across, shoal::AdaptiveTimeStep{.max_dt = 0.01})
+                            : run_channel(law, t_end, exact, particles_across);
+    std::printf("power law n = %.1f (k = %g Pa s^n), %s, %g across, t = %.1f s: profile L2 error %.3e (tol 2e-2)\n", n, k,
+                implicit ? "ISPH + implicit viscous step" : "WCSPH", particles_across, t_end, r.l2);
     return r;
 }
 
 }  // namespace
 
 // k gives a wall viscosity of 1e-3 Pa s. The thinning law is capped at 0.01 Pa s, which binds
-// only within 5e-5 m (1 dx) of the centre line; the explicit viscous step then needs 2.8e4
-// steps. The thickening law's cap (2e-3 Pa s, twice the wall viscosity) never binds.
+// only within a spacing of the centre line; the explicit viscous step would need 2.8e4 steps at
+// 20 across, the implicit one takes 150 at 40 across. The thickening law's cap (2e-3 Pa s,
+// twice the wall viscosity) never binds.
 const ChannelRun& thinning_run() {
-    static const ChannelRun r = run_power_law(0.5, 3.16e-4, 0.01, 1.5);
+    static const ChannelRun r = run_power_law(0.5, 3.16e-4, 0.01, 1.5, /*implicit=*/true, 40);
     return r;
 }
 const ChannelRun& thickening_run() {
@@ -105,10 +110,10 @@ TEST_CASE("power-law channel flow with n = 1.5 matches the analytic steady profi
     CHECK(thickening_run().l2 < 0.02);
 }
 
-// Not met at 20 particles across: 5.0 % with a cap of 0.1 Pa s (the profile is right in shape,
-// 7 % low next to the plates, where the one-sided shear rate of the strongly curved thinning
-// profile is low).
-TEST_CASE("power-law channel flow with n = 0.5 matches the analytic steady profile (not met)", "[validation][rheology][channel][!mayfail]") {
+// At 20 across the profile is 5.0-5.2 % off (WCSPH explicit and ISPH implicit alike: 7 % low
+// next to the plates, where the one-sided shear rate of the strongly curved thinning profile is
+// low); at 40 across, 1.5 %.
+TEST_CASE("power-law channel flow with n = 0.5 matches the analytic steady profile", "[validation][rheology][channel][implicit]") {
     CHECK(thinning_run().l2 < 0.02);
 }
 

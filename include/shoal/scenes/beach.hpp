@@ -1,0 +1,127 @@
+#pragma once
+/// \file
+/// \brief The seed paper's numerical wave flume (its section 5, Fig. 1): a 2D flume with a
+/// piston wave-maker at x = 0, a flat bottom, and a sand beach of uniform slope at the far end,
+/// optionally with a vertical seawall standing on the beach.
+///
+/// Where the paper is silent, shoal chooses (each a BeachGeometry field):
+/// - the slope starts at `toe` = 6 m, so that the still-water shoreline lies at
+///   toe + depth/slope = 16 m and the dry beach runs on to the far wall at 18 m;
+/// - the sand fills the whole wedge between the flat bottom and the slope (the paper's Fig. 1
+///   draws it so), 4.32 m^2 with the defaults;
+/// - the walls stand `freeboard` = 0.4 m above still water.
+/// With dx = 0.04 m this gives 4125 water and 2700 sand particles, 6825 fluid particles, 5.5 %
+/// above the paper's 6471 (the paper does not say whether its count includes walls; with the
+/// walls shoal's total is larger).
+///
+/// Layout on one lattice (centres at (k + 1/2) dx): water (phase 0) where bed(x) <= y < depth,
+/// sand (phase 1) where 0 <= y < bed(x), fixed wall particles in `layers` layers below y = 0 and
+/// behind x = length, the piston in `layers` layers behind x = 0 (its own list, for a
+/// MovingBoundary), and with a seawall, `layers` columns of wall particles from x = seawall up
+/// to the wall top (sand continues under and behind it; no water behind it).
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/vec.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace shoal {
+
+struct BeachGeometry {
+    double length = 18.0;    ///< from the piston's rest face to the far wall, m
+    double depth = 0.6;      ///< still-water depth over the flat bottom, m
+    double slope = 0.06;     ///< beach slope, rise over run
+    double toe = 6.0;        ///< where the slope leaves the flat bottom, m from the piston
+    double freeboard = 0.4;  ///< wall height above still water, m
+    double seawall = -1.0;   ///< x of the seawall's seaward face, m (< 0: open beach)
+
+    /// \brief Height of the sand surface above the flat bottom at x.
+    [[nodiscard]] double bed(double x) const { return x <= toe ? 0.0 : slope * (x - toe); }
+    /// \brief Where the still-water line meets the beach.
+    [[nodiscard]] double shoreline() const { return toe + depth / slope; }
+    [[nodiscard]] bool has_seawall() const { return seawall >= 0; }
+
+    void validate() const {
+        require_positive("flume length", length);
+        require_positive("depth", depth);
+        require_in_range("slope", slope, 1e-3, 1.0);
+        require_in_range("toe", toe, 0.0, length);
+        require_positive("freeboard", freeboard);
+        if (bed(length) > depth + freeboard)
+            throw_invalid("slope", slope,
+                          "such that the beach stays below the wall top at the far wall: bed(" + detail::to_text(length) +
+                              ") = " + detail::to_text(bed(length)) + " m > depth + freeboard = " +
+                              detail::to_text(depth + freeboard) + " m");
+        if (has_seawall() && !(seawall > toe && seawall < length))
+            throw_invalid("seawall", seawall, "between the toe (" + detail::to_text(toe) + " m) and the far wall (" +
+                                                  detail::to_text(length) + " m), or < 0 for none");
+    }
+};
+
+/// \brief What build_beach made: index ranges by role and the piston's particles.
+struct BeachScene {
+    std::vector<std::size_t> piston;  ///< wall particles of the wave-maker (give them a MovingBoundary)
+    std::size_t water = 0, sand = 0, walls = 0;
+    double shoreline = 0;  ///< still-water shoreline x, m
+};
+
+/// \brief Appends the flume's particles (water phase 0, sand phase 1, walls, piston) on a
+/// lattice of spacing dx. Masses: `water_mass`, `sand_mass` (0: rho dx^2) and walls take the
+/// water's. Returns what it made.
+template <class P>
+BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double rho_water, double rho_sand, int layers,
+                       double water_mass = 0, double sand_mass = 0) {
+    static_assert(P::dim == 2, "shoal: the beach flume is 2D");
+    using S = typename P::scalar_type;
+    using V = Vec<S, 2>;
+    g.validate();
+    require_positive("dx", dx);
+    require_positive("water density", rho_water);
+    require_positive("sand density", rho_sand);
+    if (layers < 1) throw_invalid("wall layers", layers, "integer >= 1");
+    if (dx > g.depth / 4) throw_invalid("dx", dx, "<= depth / 4 = " + detail::to_text(g.depth / 4) + " m");
+    const double top = g.depth + g.freeboard, skin = layers * dx;
+    std::vector<V> water, sand, walls, piston;
+    const auto nx = static_cast<long>(std::ceil((g.length + 2 * skin) / dx));
+    const auto ny = static_cast<long>(std::ceil((top + skin) / dx));
+    for (long i = 0; i < nx; ++i) {
+        const double x = -skin + (static_cast<double>(i) + 0.5) * dx;
+        for (long j = 0; j < ny; ++j) {
+            const double y = -skin + (static_cast<double>(j) + 0.5) * dx;
+            if (y >= top) continue;
+            const V point(static_cast<S>(x), static_cast<S>(y));
+            if (x < 0) {
+                piston.push_back(point);  // behind the piston face, the full height (it sweeps over the bottom)
+            } else if (x >= g.length || y < 0) {
+                walls.push_back(point);
+            } else if (g.has_seawall() && x >= g.seawall && x < g.seawall + skin && y >= g.bed(x)) {
+                walls.push_back(point);
+            } else if (y < g.bed(x)) {
+                sand.push_back(point);
+            } else if (y < g.depth && !(g.has_seawall() && x >= g.seawall)) {
+                water.push_back(point);
+            }
+        }
+    }
+    BeachScene scene;
+    scene.water = water.size();
+    scene.sand = sand.size();
+    scene.walls = walls.size() + piston.size();
+    scene.shoreline = g.shoreline();
+    const auto sdx = static_cast<S>(dx);
+    detail::append_points(particles, water, sdx, static_cast<S>(rho_water), ParticleKind::fluid, 0, static_cast<S>(water_mass));
+    detail::append_points(particles, sand, sdx, static_cast<S>(rho_sand), ParticleKind::fluid, 1, static_cast<S>(sand_mass));
+    detail::append_points(particles, walls, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0, static_cast<S>(water_mass));
+    const std::size_t first = detail::append_points(particles, piston, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0,
+                                                    static_cast<S>(water_mass));
+    for (std::size_t k = 0; k < piston.size(); ++k) scene.piston.push_back(first + k);
+    return scene;
+}
+
+}  // namespace shoal
