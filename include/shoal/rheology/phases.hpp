@@ -108,7 +108,7 @@ private:
     }
     template <class F, std::size_t... I>
     void visit_impl(std::size_t k, F& f, std::index_sequence<I...>) const {
-        ((k == I ? (f(std::get<I>(phases)), true) : false) || ...);
+        ((k == I ? f(std::get<I>(phases)) : void()), ...);
     }
     template <class P>
     static double phase_viscous_limit(double h, const P& p) {
