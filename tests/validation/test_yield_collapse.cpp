@@ -106,5 +106,9 @@ TEST_CASE("yield-stress collapse: the run-out shrinks as tau_B rises, and above 
 // regularisation alone (cap 1e6 Pa s) allows rho g H^2 / mu_max = 2e-4 m/s.
 TEST_CASE("yield-stress collapse: above the critical tau_B nothing flows after the release (not met)",
           "[validation][rheology][implicit][collapse][!mayfail]") {
-    CHECK(collapse_runs().back().late_displacement < 0.1 * dx);
+    // Its own run of the 1000 Pa column (ctest runs each test case in a process of its own).
+    const Collapse standing = collapse(yield_stresses.back());
+    std::printf("standing column, tau_B = %.0f Pa: displacement after t = %.2f s %.4f m (tol %.4f m)\n", yield_stresses.back(),
+                t_settle, standing.late_displacement, 0.1 * dx);
+    CHECK(standing.late_displacement < 0.1 * dx);
 }
