@@ -34,11 +34,7 @@ void run_row(double cap, int across, double max_dt) {
     const auto domain = shoal::build_channel(state.particles, geometry, dx, rho0,
                                              shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
     Solver solver(o, domain);
-    auto centre_speed = [&] {
-        double u = 0;
-        for (const auto& pt : shoal::channel_profile(state.particles, geometry, dx)) u = std::max(u, pt.u);
-        return u;
-    };
+    auto centre_speed = [&] { return shoal::measure_plug(shoal::channel_profile(state.particles, geometry, dx), W).speed; };
     shoal::RunOptions ro;
     ro.progress_every_s = 0;
     ro.time_step = shoal::AdaptiveTimeStep{.max_dt = max_dt};
@@ -50,15 +46,9 @@ void run_row(double cap, int across, double max_dt) {
     ro.t_end = 1.5;
     summary = shoal::run(solver, state, ro, [](const auto&) {});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto profile = shoal::channel_profile(state.particles, geometry, dx);
-    const double u_max = centre_speed();
-    double crossing = 0;
-    for (std::size_t k = 1; k < profile.size(); ++k)
-        if (profile[k - 1].u < 0.99 * u_max && profile[k].u >= 0.99 * u_max) {
-            crossing = profile[k - 1].y + (0.99 * u_max - profile[k - 1].u) / (profile[k].u - profile[k - 1].u) * dx;
-            break;
-        }
-    const double width = 2 * (W / 2 - crossing), width_exact = 2 * (plug_half + std::sqrt(2 * mu_b * 0.01 * u_plug / (rho0 * F)));
+    const auto plug = shoal::measure_plug(shoal::channel_profile(state.particles, geometry, dx), W);
+    const double u_max = plug.speed, width = plug.width;
+    const double width_exact = 2 * (plug_half + std::sqrt(2 * mu_b * 0.01 * u_plug / (rho0 * F)));
     std::printf("%-16s %6.0f %6d %9zu %10.2f %+9.2f %+9.2f %12.1e\n", Viscous::name, cap, across, early_steps + summary.steps,
                 wall, 100 * (u_max - u_plug) / u_plug, 100 * (width - width_exact) / width_exact, (u_max - u_early) / u_max);
 }

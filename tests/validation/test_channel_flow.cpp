@@ -129,23 +129,13 @@ double bingham_exact(double y) {
 struct PlugErrors {
     double speed, width;  // relative errors of the plug speed and of the plug width
 };
-// Plug speed: the largest band speed. Plug width: where the profile crosses 99 % of it (linear
-// interpolation between bands), against the same crossing of the exact profile,
+// Plug speed and width (shoal::measure_plug: where the profile crosses 99 % of the plug speed),
+// against the plug speed and the same crossing of the exact profile,
 // s99 = y0 + sqrt(2 mu_B 0.01 u_p / (rho F)).
 PlugErrors plug_errors(const ChannelRun& r) {
-    double u_max = 0;
-    for (const auto& pt : r.profile) u_max = std::max(u_max, pt.u);
-    double crossing = 0;
-    for (std::size_t k = 1; k < r.profile.size(); ++k) {
-        const auto &a = r.profile[k - 1], &b = r.profile[k];
-        if (a.u < 0.99 * u_max && b.u >= 0.99 * u_max) {
-            crossing = a.y + (0.99 * u_max - a.u) / (b.u - a.u) * (b.y - a.y);
-            break;
-        }
-    }
-    const double width = 2 * (W / 2 - crossing);
+    const auto plug = shoal::measure_plug(r.profile, W);
     const double width_exact = 2 * (plug_half + std::sqrt(2 * mu_b * 0.01 * u_plug / (rho0 * F)));
-    return {(u_max - u_plug) / u_plug, (width - width_exact) / width_exact};
+    return {(plug.speed - u_plug) / u_plug, (plug.width - width_exact) / width_exact};
 }
 shoal::Bingham<shoal::BiViscous> bingham(double cap) {
     return {.mu_b = mu_b, .tau_b = tau_b, .regularisation = {.mu_max = cap * mu_b}};

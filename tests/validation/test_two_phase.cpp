@@ -162,27 +162,25 @@ TEST_CASE("Two-phase tank at the extremes (WCSPH): viscosity ratios up to 1e7, 1
         CHECK(e.crossed == 0);
         CHECK(e.sand_top_shift < 0.1);
     }
-    using WaterBingham = shoal::Phases<shoal::Newtonian, shoal::Bingham<shoal::BiViscous>>;
-    using BinghamSolver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, WaterBingham>;
-    for (double tau : {0.0, 1.0, 250.0, 1e4}) {
-        auto o = water_over_sand<BinghamSolver>(0.01);
-        o.rheology = WaterBingham{{shoal::Newtonian{1e-3}, rho_w}, {{.mu_b = 0.1, .tau_b = tau, .regularisation = {.mu_max = 100}}, rho_s}};
-        const auto e = settle<BinghamSolver>(o, 0.1, 0.05, 0.05, 0, 2000);
-        char what[160];
-        std::snprintf(what, sizeof what, "WCSPH small two-phase tank, Bingham tau_B = %g Pa", tau);
+    // 2000 steps with the sand's law `sand`, reported as `what`: finite, nothing across.
+    auto run_law = [](auto sand, const char* what) {
+        using Pair = shoal::Phases<shoal::Newtonian, decltype(sand)>;
+        using PairSolver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, Pair>;
+        auto o = water_over_sand<PairSolver>(0.01);
+        o.rheology = Pair{{shoal::Newtonian{1e-3}, rho_w}, {sand, rho_s}};
+        const auto e = settle<PairSolver>(o, 0.1, 0.05, 0.05, 0, 2000);
         print(what, e);
         CHECK(e.finite);
         CHECK(e.crossed == 0);
+    };
+    char what[160];
+    for (double tau : {0.0, 1.0, 250.0, 1e4}) {
+        std::snprintf(what, sizeof what, "WCSPH small two-phase tank, Bingham tau_B = %g Pa", tau);
+        run_law(shoal::Bingham<shoal::BiViscous>{.mu_b = 0.1, .tau_b = tau, .regularisation = {.mu_max = 100}}, what);
     }
     for (double tau : {1.0, 1e4}) {
-        auto o = water_over_sand<Solver>(0.01);
-        o.rheology = WaterSand{{shoal::Newtonian{1e-3}, rho_w}, {shoal::Cross::paper(0.1, tau), rho_s}};
-        const auto e = settle<Solver>(o, 0.1, 0.05, 0.05, 0, 2000);
-        char what[160];
         std::snprintf(what, sizeof what, "WCSPH small two-phase tank, Cross tau_B = %g Pa", tau);
-        print(what, e);
-        CHECK(e.finite);
-        CHECK(e.crossed == 0);
+        run_law(shoal::Cross::paper(0.1, tau), what);
     }
 }
 

@@ -242,21 +242,20 @@ private:
     // pressure continuous across an interface acts as grad P / rho0_i on either side (a mass-weighted
     // m_j/rho_j^2 would not; the volume forms m_j (P_i + P_j)/(rho_i rho_j), m_j/rho_j, which WCSPH
     // uses, let a still ISPH tank drift at 3e-2 sqrt(gH) even at one density).
-    [[nodiscard]] Scalar grad_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+    // Weight of P_of in pair (i, j): of = j for grad_weight, of = i for grad_self_weight.
+    [[nodiscard]] Scalar pressure_weight(std::span<const Scalar> m, std::size_t i, std::size_t j, std::size_t of) const {
         if constexpr (multiphase) {
-            const Scalar sigma_j = rho_force_[j] / rho0_[j];
-            return m[j] / (rho0_[j] * rho0_[i] * sigma_j * sigma_j);
+            const Scalar sigma = rho_force_[of] / rho0_[of];
+            return m[j] / (rho0_[j] * rho0_[i] * sigma * sigma);
         } else {
-            return m[j] / (rho_force_[j] * rho_force_[j]);
+            return m[j] / (rho_force_[of] * rho_force_[of]);
         }
     }
+    [[nodiscard]] Scalar grad_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        return pressure_weight(m, i, j, j);
+    }
     [[nodiscard]] Scalar grad_self_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
-        if constexpr (multiphase) {
-            const Scalar sigma_i = rho_force_[i] / rho0_[i];
-            return m[j] / (rho0_[j] * rho0_[i] * sigma_i * sigma_i);
-        } else {
-            return m[j] / (rho_force_[i] * rho_force_[i]);
-        }
+        return pressure_weight(m, i, j, i);
     }
     [[nodiscard]] Scalar div_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase)

@@ -37,6 +37,7 @@
 #include <utility>
 
 #include "shoal/core/errors.hpp"
+#include "shoal/integrators/time_step.hpp"
 #include "shoal/rheology/concepts.hpp"
 
 namespace shoal {
@@ -112,8 +113,7 @@ private:
     }
     template <class P>
     static double phase_viscous_limit(double h, const P& p) {
-        const double mu = p.law.max_viscosity();
-        return mu > 0 ? 0.125 * h * h * p.rho0 / mu : std::numeric_limits<double>::infinity();
+        return shoal::viscous_limit(h, p.rho0, p.law.max_viscosity());
     }
     template <class P>
     static void check_one(std::size_t k, const P& p) {
@@ -161,10 +161,8 @@ struct PhaseTable {
     [[nodiscard]] double viscous_limit(double h) const {
         if constexpr (is_phases_v<R>)
             return rheology.viscous_limit(h);
-        else {
-            const double mu = rheology.max_viscosity();
-            return mu > 0 ? 0.125 * h * h * rho0_single / mu : std::numeric_limits<double>::infinity();
-        }
+        else
+            return shoal::viscous_limit(h, rho0_single, rheology.max_viscosity());
     }
     /// \brief Checks the laws, and with `Phases` that phase 0's density is `sph.rho0`.
     void validate() const {

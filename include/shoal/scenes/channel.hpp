@@ -3,6 +3,7 @@
 /// \brief Plane channel flow between two plates, periodic along x (Poiseuille, power-law and
 /// Bingham channel flows), and the velocity profile across it.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -91,6 +92,27 @@ std::vector<ProfilePoint> channel_profile(const P& particles, const ChannelGeome
     for (std::size_t b = 0; b < bands; ++b)
         if (count[b] > 0) profile.push_back({(static_cast<double>(b) + 0.5) * dx, sum[b] / static_cast<double>(count[b])});
     return profile;
+}
+
+/// \brief A plug flow's measured plug: its speed (the largest band speed) and its width, the
+/// distance between the two points where the profile crosses `fraction` of that speed, found by
+/// linear interpolation between bands on the lower side (the profile is taken as symmetric about
+/// the centre line `width / 2`).
+struct Plug {
+    double speed = 0, width = 0;
+};
+inline Plug measure_plug(const std::vector<ProfilePoint>& profile, double width, double fraction = 0.99) {
+    Plug plug;
+    for (const auto& pt : profile) plug.speed = std::max(plug.speed, pt.u);
+    const double level = fraction * plug.speed;
+    for (std::size_t k = 1; k < profile.size(); ++k) {
+        const auto &a = profile[k - 1], &b = profile[k];
+        if (a.u < level && b.u >= level) {
+            plug.width = width - 2 * (a.y + (level - a.u) / (b.u - a.u) * (b.y - a.y));
+            break;
+        }
+    }
+    return plug;
 }
 
 }  // namespace shoal
