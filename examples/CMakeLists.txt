@@ -9,3 +9,7 @@ shoal_add_example(channel_flow)
 target_compile_definitions(dam_break PRIVATE
   SHOAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_dam_break.py"
   SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation")
+foreach(driver open_beach seawall)
+  shoal_add_example(${driver})
+  target_compile_definitions(${driver} PRIVATE SHOAL_BEACH_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_beach.py")
+endforeach()

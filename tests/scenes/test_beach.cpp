@@ -21,9 +21,11 @@ TEST_CASE("the default flume at dx = 0.04 m has the paper's particle count withi
                 "particles (%zu in the piston), shoreline at x = %.2f m\n",
                 scene.water, scene.sand, fluid, 100 * (fluid / 6471 - 1), scene.walls, scene.piston.size(), scene.shoreline);
     CHECK(std::abs(fluid / 6471 - 1) < 0.15);
-    // Areas: water 0.6 x 6 + 0.6 x 10 / 2 = 6.6 m^2, sand 0.06 x 12^2 / 2 = 4.32 m^2 (lattice staircase: 1 %).
+    // Areas: water 0.6 x 6 + 0.6 x 10 / 2 = 6.6 m^2; sand: a 0.24 m layer over the 12 m slope,
+    // 0.24 x 12 less the triangle 0.24 x 4 / 2 near the toe where it reaches the bottom = 2.4 m^2
+    // (each column rounds to whole particles: 2 %).
     CHECK(static_cast<double>(scene.water) * 0.04 * 0.04 == Approx(6.6).epsilon(0.01));
-    CHECK(static_cast<double>(scene.sand) * 0.04 * 0.04 == Approx(4.32).epsilon(0.01));
+    CHECK(static_cast<double>(scene.sand) * 0.04 * 0.04 == Approx(2.4).epsilon(0.02));
     CHECK(scene.shoreline == Approx(16.0));
     CHECK(p.size() == scene.water + scene.sand + scene.walls);
     const auto x = p[shoal::field::position];
@@ -31,13 +33,20 @@ TEST_CASE("the default flume at dx = 0.04 m has the paper's particle count withi
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
         const bool in_water = x[i][1] >= g.bed(x[i][0]) && x[i][1] < g.depth && x[i][0] > 0;
-        const bool in_sand = x[i][1] < g.bed(x[i][0]) && x[i][1] > 0 && std::abs(p[shoal::field::mass][i] - 2000 * 0.04 * 0.04) < 1e-12;
+        const bool in_sand = x[i][1] < g.bed(x[i][0]) && x[i][1] >= g.rigid_bed(x[i][0]) && x[i][1] > 0 && std::abs(p[shoal::field::mass][i] - 2000 * 0.04 * 0.04) < 1e-12;
         misplaced += p[shoal::field::phase][i] == 0 ? !in_water : !in_sand;
     }
     CHECK(misplaced == 0);
     std::size_t piston_ahead = 0;
     for (std::size_t i : scene.piston) piston_ahead += x[i][0] >= 0;
     CHECK(piston_ahead == 0);
+    // Every column over the beach starts with its top sand particle dx/2 below the bed line.
+    std::size_t stepped = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p[shoal::field::kind][i] == shoal::ParticleKind::fluid && p[shoal::field::phase][i] == 1 &&
+            x[i][1] > g.bed(x[i][0]) - 0.04 && std::abs(x[i][1] - (g.bed(x[i][0]) - 0.02)) > 1e-9)
+            ++stepped;
+    CHECK(stepped == 0);
 }
 
 TEST_CASE("the seawall stands on the beach with no water behind it", "[scenes][beach]") {

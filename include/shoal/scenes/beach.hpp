@@ -14,12 +14,15 @@
 /// above the paper's 6471 (the paper does not say whether its count includes walls; with the
 /// walls shoal's total is larger).
 ///
-/// Layout on one lattice (centres at (k + 1/2) dx): water (phase 0) where bed(x) <= y < depth,
-/// sand (phase 1) where 0 <= y < bed(x), fixed wall particles in `layers` layers below y = 0 and
+/// Layout on one lattice (centres at (k + 1/2) dx, each column over the beach lifted by
+/// bed(x) mod dx): water (phase 0) where bed(x) <= y < depth, sand (phase 1) where
+/// rigid_bed(x) <= y < bed(x), the rigid slope under a sand layer of `sand_thickness` as `layers`
+/// layers of wall particles, fixed wall particles in `layers` layers below y = 0 and
 /// behind x = length, the piston in `layers` layers behind x = 0 (its own list, for a
 /// MovingBoundary), and with a seawall, `layers` columns of wall particles from x = seawall up
 /// to the wall top (sand continues under and behind it; no water behind it).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -40,12 +43,17 @@ struct BeachGeometry {
     double toe = 6.0;        ///< where the slope leaves the flat bottom, m from the piston
     double freeboard = 0.4;  ///< wall height above still water, m
     double seawall = -1.0;   ///< x of the seawall's seaward face, m (< 0: open beach)
+    double sand_thickness = 0.24;  ///< sand layer over a rigid slope, m, measured vertically (0: sand fills the wedge)
 
     /// \brief Height of the sand surface above the flat bottom at x.
     [[nodiscard]] double bed(double x) const { return x <= toe ? 0.0 : slope * (x - toe); }
     /// \brief Where the still-water line meets the beach.
     [[nodiscard]] double shoreline() const { return toe + depth / slope; }
     [[nodiscard]] bool has_seawall() const { return seawall >= 0; }
+    /// \brief Height of the rigid bed under the sand at x (0 where the sand reaches the bottom).
+    [[nodiscard]] double rigid_bed(double x) const {
+        return sand_thickness > 0 ? std::max(0.0, bed(x) - sand_thickness) : 0.0;
+    }
 
     void validate() const {
         require_positive("flume length", length);
@@ -53,6 +61,7 @@ struct BeachGeometry {
         require_in_range("slope", slope, 1e-3, 1.0);
         require_in_range("toe", toe, 0.0, length);
         require_positive("freeboard", freeboard);
+        require_non_negative("sand thickness", sand_thickness);
         if (bed(length) > depth + freeboard)
             throw_invalid("slope", slope,
                           "such that the beach stays below the wall top at the far wall: bed(" + detail::to_text(length) +
@@ -92,14 +101,20 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     const auto ny = static_cast<long>(std::ceil((top + skin) / dx));
     for (long i = 0; i < nx; ++i) {
         const double x = -skin + (static_cast<double>(i) + 0.5) * dx;
-        for (long j = 0; j < ny; ++j) {
-            const double y = -skin + (static_cast<double>(j) + 0.5) * dx;
-            if (y >= top) continue;
+        // Over the beach each column is lifted by shift = bed(x) mod dx, so the sand's top
+        // particle sits dx/2 below the bed line in every column: the slope starts smooth instead
+        // of as dx-high steps (which a yield-stress fluid would spend its first seconds levelling).
+        const double shift = x > g.toe && x < g.length ? std::fmod(g.bed(x), dx) : 0.0;
+        for (long j = -1; j < ny; ++j) {
+            const double y = -skin + shift + (static_cast<double>(j) + 0.5) * dx;
+            if (y >= top || y <= -skin) continue;
             const V point(static_cast<S>(x), static_cast<S>(y));
             if (x < 0) {
                 piston.push_back(point);  // behind the piston face, the full height (it sweeps over the bottom)
             } else if (x >= g.length || y < 0) {
                 walls.push_back(point);
+            } else if (y < g.rigid_bed(x)) {
+                if (y >= g.rigid_bed(x) - skin) walls.push_back(point);  // the rigid slope, `layers` deep
             } else if (g.has_seawall() && x >= g.seawall && x < g.seawall + skin && y >= g.bed(x)) {
                 walls.push_back(point);
             } else if (y < g.bed(x)) {

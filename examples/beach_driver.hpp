@@ -1,0 +1,182 @@
+#pragma once
+// The beach drivers' shared body (examples/open_beach.cpp, examples/seawall.cpp): options, the
+// run loop and the outputs. Library parts (flume, profile, gauges) are in include/shoal/scenes/.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <shoal/integrators/three_step_isph.hpp>
+#include <shoal/integrators/wcsph.hpp>
+#include <shoal/io/cli.hpp>
+#include <shoal/io/csv.hpp>
+#include <shoal/io/vtu.hpp>
+#include <shoal/kernels/quintic_spline.hpp>
+#include <shoal/run.hpp>
+#include <shoal/scenes/beach_flume.hpp>
+
+namespace beach {
+
+struct Options {
+    std::string solver = "wcsph", out, gauges = "2,4,6,8,10";
+    shoal::BeachGeometry geometry{};
+    shoal::BeachMaterials materials{};
+    double wave_amplitude = 1.0, wave_period = 1.0;  // wave-maker velocity u(t) = A sin(2 pi t / T)
+    double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1;
+    std::optional<double> dt;
+    int threads = 0;
+    bool quick = false, no_pictures = false;
+};
+
+inline std::vector<double> parse_gauges(const std::string& text, double length) {
+    std::vector<double> xs;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !(x > 0 && x < length))
+            throw shoal::invalid_argument("option --gauges: '" + item + "' is not a position in (0, " + shoal::detail::to_text(length) +
+                                          ") m from the wave-maker");
+        xs.push_back(x);
+    }
+    return xs;
+}
+
+// The pictures: snapshots coloured by phase, by plot_beach.py (matplotlib, meshio). A missing
+// plotter is a warning: the CSV files are the result, the pictures a convenience.
+inline void draw_snapshots(const char* program, const Options& opt) {
+    const std::string cmd = "/usr/bin/python3 \"" SHOAL_BEACH_PLOT_SCRIPT "\" snapshots \"" + opt.out + "\" > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "%s: warning: could not draw the snapshots (needs python3-matplotlib, python3-meshio)\n", program);
+}
+
+template <class Solver>
+void configure(typename Solver::Options& o, const Options& opt) {
+    o.sph.dx = opt.dx;
+    if constexpr (requires { o.max_velocity; }) {
+        // The piston's speed, the breaking crest (about the shallow-water speed) and the sand
+        // sloshing under it: 2.5 m/s with the paper's waves; c0 = 10 x that.
+        o.max_velocity = std::max(2.5, 2.5 * std::abs(opt.wave_amplitude));
+        o.alpha = opt.alpha;
+    }
+}
+
+template <class Solver>
+int simulate(const char* program, const Options& opt) {
+    typename Solver::Options so;
+    configure<Solver>(so, opt);
+    const shoal::SineVelocity<2, double> wave{.amplitude = opt.wave_amplitude, .period = opt.wave_period};
+    wave.validate();
+    shoal::RunOptions run;
+    run.t_end = opt.t_end;
+    run.output_every = opt.output_every;
+    if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
+    run.validate();
+    const std::vector<double> gauges = parse_gauges(opt.gauges, opt.geometry.length);
+    if (!(opt.vtu_every > 0)) shoal::throw_invalid("option --vtu-every", opt.vtu_every, "> 0 s");
+    shoal::BeachFlume<Solver> flume(opt.geometry, opt.materials, wave, so);  // validates everything before any file
+    const auto sand0 = flume.phase_totals(1);
+    std::fprintf(stderr, "%s: %zu water + %zu sand = %zu fluid particles, %zu wall (%zu piston); shoreline at %.3f m\n", program,
+                 flume.scene().water, flume.scene().sand, flume.scene().water + flume.scene().sand, flume.scene().walls,
+                 flume.scene().piston.size(), flume.scene().shoreline);
+
+    namespace fs = std::filesystem;
+    const fs::path out(opt.out);
+    fs::create_directories(out);
+    shoal::CsvWriter gauge_csv(out / "gauges.csv", "t,x,eta");
+    shoal::CsvWriter profile_csv(out / "profile.csv", "t,x,y");
+    shoal::CsvWriter metrics_csv(out / "metrics.csv",
+                                 "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change,sand_particles,"
+                                 "sand_mass_change,water_mean_density_error");
+    shoal::PvdSeries series(out / "particles.pvd");
+    double next_vtu = 0;
+    const double rho_w = opt.materials.water_density;
+    const auto summary = shoal::run(flume.solver(), flume.state(), run, [&](const auto& s) {
+        for (double x : gauges) gauge_csv.row(s.time, x, flume.surface_elevation(x));
+        const auto profile = flume.profile();
+        for (std::size_t k = 0; k < profile.size(); ++k) profile_csv.row(s.time, profile.x(k), profile.y[k]);
+        const auto change = shoal::compare_profiles(flume.initial_profile(), profile);
+        const auto sand = flume.phase_totals(1);
+        // Water volume: mean density error of the water particles (1 % bound in the issue).
+        double rho_sum = 0;
+        std::size_t n_water = 0;
+        for (std::size_t i = 0; i < s.particles.size(); ++i)
+            if (s.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid && s.particles[shoal::field::phase][i] == 0) {
+                rho_sum += s.particles[shoal::field::density][i];
+                ++n_water;
+            }
+        metrics_csv.row(s.time, change.eroded_area, change.deposited_area, change.max_erosion_depth,
+                        profile.crossing(opt.geometry.depth), change.rms_change, sand.count, sand.mass - sand0.mass,
+                        n_water ? rho_sum / static_cast<double>(n_water) / rho_w - 1 : 0.0);
+        if (s.time >= next_vtu - 1e-9 || s.time >= opt.t_end - 1e-9) {
+            const std::string name = "particles_" + std::to_string(series.size()) + ".vtu";
+            shoal::write_vtu(out / name, s.particles);
+            series.add(s.time, name);
+            next_vtu += opt.vtu_every;
+        }
+    });
+    if (!opt.no_pictures) draw_snapshots(program, opt);
+    std::fprintf(stderr, "%s: outputs in %s: gauges.csv, profile.csv, metrics.csv, particles.pvd, snapshot_*.png\n", program,
+                 opt.out.c_str());
+    std::fprintf(stderr, "%s\n", summary.line().c_str());
+    return 0;
+}
+
+// The preset behind --quick: a coarse, short run for CI and a first look (explicit options
+// given with it still win).
+inline void apply_quick(Options& opt) {
+    opt.dx = 0.08;
+    opt.t_end = 3.0;
+    opt.output_every = 0.1;
+    opt.vtu_every = 1.0;
+}
+
+inline int main(int argc, char** argv, const char* program, const char* about, Options opt) {
+    for (int k = 1; k < argc; ++k)
+        if (std::strcmp(argv[k], "--quick") == 0) apply_quick(opt);
+    shoal::CommandLine cli(program, about);
+    auto& g = opt.geometry;
+    auto& m = opt.materials;
+    cli.choice("solver", opt.solver, "wcsph (default: the validated two-phase path) or isph (ConsistentISPH, experimental here)",
+               {"wcsph", "isph"})
+        .number("tau-b", m.tau_b, "sand yield stress tau_B, Pa (250 rippled, 750 smooth beach)", 1e-6, 1e6)
+        .number("mu-b", m.mu_b, "sand plastic viscosity mu_B, Pa s", 1e-9, 1e4)
+        .number("cross-factor", m.cross_factor, "Cross zero-shear viscosity mu_0 = factor mu_B (the paper: 1000)", 1.0, 1e8)
+        .number("sand-density", m.sand_density, "sand density, kg/m^3", 1.0, 1e5)
+        .number("wave-amplitude", opt.wave_amplitude, "wave-maker velocity amplitude, m/s", 0.0, 100.0)
+        .number("wave-period", opt.wave_period, "wave-maker period, s", 1e-3, 1e3)
+        .number("depth", g.depth, "still-water depth at the wave-maker, m", 1e-3, 100.0)
+        .number("length", g.length, "flume length from the wave-maker to the far wall, m", 1e-2, 1e3)
+        .number("slope", g.slope, "beach slope, rise over run", 1e-3, 1.0)
+        .number("toe", g.toe, "where the slope starts, m from the wave-maker", 0.0, 1e3)
+        .number("sand-thickness", g.sand_thickness, "sand layer over the rigid slope, m, vertical (0: sand fills the wedge)", 0.0, 100.0)
+        .number("freeboard", g.freeboard, "wall height above still water, m", 1e-3, 100.0)
+        .number("dx", opt.dx, "particle spacing, m (at most depth / 4)", 1e-4, 10.0)
+        .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive; the paper: 2e-5)", 1e-9, 1.0)
+        .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e5)
+        .number("output-every", opt.output_every, "seconds between gauge, profile and metrics rows", 1e-6, 1e5)
+        .number("vtu-every", opt.vtu_every, "seconds between particle snapshots (VTU and PNG)", 1e-6, 1e5)
+        .text("gauges", opt.gauges, "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
+        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .text("out", opt.out, "output folder")
+        .flag("quick", opt.quick, "short coarse preset for CI and a first look: dx 0.08 m, t-end 3 s")
+        .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots");
+    if (g.has_seawall())
+        cli.number("seawall-x", g.seawall, "seaward face of the seawall, m from the wave-maker", 0.0, 1e3);
+    return shoal::driver_main(program, [&] {
+        if (!cli.parse(argc, argv)) return 0;
+        if (opt.threads > 0) shoal::set_threads(opt.threads);
+        if (opt.solver == "wcsph") return simulate<shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::WaterSand>>(program, opt);
+        std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
+        return simulate<shoal::ConsistentISPH<2, double, shoal::QuinticSpline, shoal::WaterSand>>(program, opt);
+    });
+}
+
+}  // namespace beach

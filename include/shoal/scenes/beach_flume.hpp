@@ -1,0 +1,167 @@
+#pragma once
+/// \file
+/// \brief The seed paper's wave flume ready to run: water over a Cross-fluid sand beach, a
+/// piston wave-maker as a moving boundary, the still-water pressure, and the coastal
+/// measurements (bed profile and its change, wave gauges) the beach drivers and tests share.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/core/domain.hpp"
+#include "shoal/core/errors.hpp"
+#include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
+#include "shoal/scenes/beach.hpp"
+#include "shoal/scenes/lattice.hpp"
+#include "shoal/scenes/sand_profile.hpp"
+#include "shoal/scenes/wave_gauge.hpp"
+
+namespace shoal {
+
+/// Water (phase 0, Newtonian) and sand (phase 1, the paper's Cross law, eq. 12).
+using WaterSand = Phases<Newtonian, Cross>;
+
+/// \brief The two materials of the flume (the paper's values; sand density our assumption).
+struct BeachMaterials {
+    double water_density = 1000;       ///< kg/m^3
+    double water_viscosity = 1e-3;     ///< Pa s
+    double sand_density = default_sand_density;  ///< kg/m^3 (saturated sand; the paper is silent)
+    double mu_b = 0.1;                 ///< Cross/Bingham plastic viscosity mu_B, Pa s
+    double tau_b = 250;                ///< yield stress tau_B, Pa (250: rippled beach, 750: smooth)
+    double cross_factor = 1000;        ///< mu_0 = factor mu_B (the paper: 1000)
+
+    void validate() const {
+        require_positive("water density", water_density);
+        require_positive("water viscosity", water_viscosity);
+        require_positive("sand density", sand_density);
+        (void)Cross::paper(mu_b, tau_b, cross_factor);  // validates mu_B, tau_B, the factor
+    }
+    [[nodiscard]] WaterSand phases() const {
+        validate();
+        return WaterSand{{Newtonian{water_viscosity}, water_density}, {Cross::paper(mu_b, tau_b, cross_factor), sand_density}};
+    }
+};
+
+/// \brief Still-flume pressure at (x, y): water hydrostatics above the bed, the sand's own
+/// weight added below it, p = rho_w g (depth - max(y, bed))^+ + rho_s g (bed - y)^+ (no water
+/// column over dry sand).
+inline double beach_still_pressure(const BeachGeometry& g, const BeachMaterials& m, double gravity, double x, double y) {
+    const double bed = g.bed(x);
+    const double water = m.water_density * gravity * std::max(0.0, g.depth - std::max(y, bed));
+    return water + m.sand_density * gravity * std::max(0.0, bed - y);
+}
+
+/// \brief A flume, its particles and a solver over them. `Solver` is any shoal solver whose
+/// rheology is `WaterSand`; `options` carries the caller's numerical choices (dx, h/dx, solver
+/// settings); the rheology and reference density are set here from `materials`.
+template <class Solver>
+class BeachFlume {
+public:
+    using state_type = typename Solver::state_type;
+    using Options = typename Solver::Options;
+    using vec_type = typename Solver::vec_type;
+
+    BeachFlume(const BeachGeometry& geometry, const BeachMaterials& materials,
+               std::function<vec_type(double)> piston_velocity, Options options)
+        : geometry_((geometry.validate(), geometry)),
+          materials_((materials.validate(), materials)),
+          options_(configure(options, materials)),
+          scene_(build_beach(state_.particles, geometry, static_cast<double>(options_.sph.dx), materials.water_density,
+                             materials.sand_density,
+                             wall_layers_for<typename Solver::kernel_type>(static_cast<double>(options_.sph.h_over_dx)))),
+          solver_(options_, flume_domain(), {MovingBoundary<2, typename Solver::kernel_type::scalar_type>{
+                                                "piston", scene_.piston, std::move(piston_velocity)}}),
+          base_(profile_base()),
+          initial_profile_(profile()) {
+        if constexpr (requires { solver_.set_pressure(state_, [](const vec_type&) { return 0.0; }); }) {
+            const double g = static_cast<double>(options_.sph.gravity.norm());
+            solver_.set_pressure(state_, [&](const vec_type& x) {
+                return beach_still_pressure(geometry_, materials_, g, static_cast<double>(x[0]), static_cast<double>(x[1]));
+            });
+        }
+    }
+
+    [[nodiscard]] state_type& state() { return state_; }
+    [[nodiscard]] const state_type& state() const { return state_; }
+    [[nodiscard]] Solver& solver() { return solver_; }
+    [[nodiscard]] const BeachScene& scene() const { return scene_; }
+    [[nodiscard]] const BeachGeometry& geometry() const { return geometry_; }
+    [[nodiscard]] double dx() const { return static_cast<double>(options_.sph.dx); }
+
+    /// \brief Bed profile from the wave-maker's rest face to the far wall, columns dx wide (on the
+    /// lattice columns): the sand area of each column over the rigid base under it, so the
+    /// starting profile is the geometric bed line at the column centres.
+    [[nodiscard]] SandProfile profile() const {
+        return sand_profile(state_.particles, 0.0, geometry_.length, dx(), dx() * dx(), [&](double x) {
+            const auto k = static_cast<std::size_t>(std::max(0.0, std::floor(x / dx())));
+            return base_[std::min(k, base_.size() - 1)];
+        });
+    }
+    [[nodiscard]] const SandProfile& initial_profile() const { return initial_profile_; }
+    /// \brief Profile change since the start.
+    [[nodiscard]] ProfileChange profile_change() const { return compare_profiles(initial_profile_, profile()); }
+
+    /// \brief Free-surface elevation above still water at x (m from the wave-maker's rest face),
+    /// from the fluid (water and sand) over the rigid bed; a 2 dx wide hat-weighted column.
+    [[nodiscard]] double surface_elevation(double x) const {
+        return shoal::surface_elevation(state_.particles, x, 2 * dx(), dx() * dx(),
+                                        std::max(geometry_.depth, geometry_.bed(x)) - geometry_.rigid_bed(x));
+    }
+
+    /// \brief Count and total mass of the fluid particles of one phase (0 water, 1 sand).
+    struct PhaseTotals {
+        std::size_t count = 0;
+        double mass = 0;
+    };
+    [[nodiscard]] PhaseTotals phase_totals(int phase) const {
+        const auto& p = state_.particles;
+        PhaseTotals t;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (p[field::kind][i] == ParticleKind::fluid && p[field::phase][i] == phase) {
+                ++t.count;
+                t.mass += static_cast<double>(p[field::mass][i]);
+            }
+        return t;
+    }
+
+private:
+    // The rigid base under each column: the bed line at its centre less the sand area the
+    // starting lattice put in it (the floor or rigid slope as the lattice resolved it).
+    [[nodiscard]] std::vector<double> profile_base() const {
+        const SandProfile sand = sand_profile(state_.particles, 0.0, geometry_.length, dx(), dx() * dx());
+        std::vector<double> base(sand.size());
+        for (std::size_t k = 0; k < sand.size(); ++k) base[k] = geometry_.bed(sand.x(k)) - sand.y[k];
+        return base;
+    }
+    static Options configure(Options o, const BeachMaterials& m) {
+        o.rheology = m.phases();
+        o.sph.rho0 = static_cast<decltype(o.sph.rho0)>(m.water_density);
+        return o;
+    }
+    // Closed around the flume (a particle outside it is a numerical failure), with the piston's
+    // full stroke behind it and room for splash above the walls.
+    [[nodiscard]] Domain<2, typename Solver::kernel_type::scalar_type> flume_domain() const {
+        using S = typename Solver::kernel_type::scalar_type;
+        const double skin = (wall_layers_for<typename Solver::kernel_type>(static_cast<double>(options_.sph.h_over_dx)) + 1) * dx();
+        const double top = geometry_.depth + geometry_.freeboard;
+        return Domain<2, S>{.lo = {static_cast<S>(-skin), static_cast<S>(-skin)},
+                            .hi = {static_cast<S>(geometry_.length + skin), static_cast<S>(3 * top)},
+                            .boundary = {Boundary::closed, Boundary::closed}};
+    }
+
+    BeachGeometry geometry_;
+    BeachMaterials materials_;
+    Options options_;
+    state_type state_;
+    BeachScene scene_;
+    Solver solver_;
+    std::vector<double> base_;
+    SandProfile initial_profile_;
+};
+
+}  // namespace shoal
