@@ -21,7 +21,7 @@ shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.c
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
-    validation/test_two_phase.cpp validation/test_yield_collapse.cpp)
+    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()
