@@ -84,4 +84,9 @@ if(SHOAL_BUILD_EXAMPLES)
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_channel_flow.py
             $<TARGET_FILE:channel_flow> ${CMAKE_CURRENT_BINARY_DIR}/driver_channel_flow)
   set_tests_properties(driver_channel_flow PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME driver_beach
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_beach.py
+            $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> ${PROJECT_SOURCE_DIR}/examples/plot_beach.py
+            ${CMAKE_CURRENT_BINARY_DIR}/driver_beach)
+  set_tests_properties(driver_beach PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()

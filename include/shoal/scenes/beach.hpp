@@ -111,8 +111,11 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
             const V point(static_cast<S>(x), static_cast<S>(y));
             if (x < 0) {
                 piston.push_back(point);  // behind the piston face, the full height (it sweeps over the bottom)
-            } else if (x >= g.length || y < 0) {
+            } else if (x >= g.length) {
                 walls.push_back(point);
+            } else if (y < 0) {
+                // the flat bottom, where the fluid above is within reach (not deep under the rigid slope)
+                if (y >= g.rigid_bed(x) - skin) walls.push_back(point);
             } else if (y < g.rigid_bed(x)) {
                 if (y >= g.rigid_bed(x) - skin) walls.push_back(point);  // the rigid slope, `layers` deep
             } else if (g.has_seawall() && x >= g.seawall && x < g.seawall + skin && y >= g.bed(x)) {

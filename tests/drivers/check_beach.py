@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""The beach drivers' public contract: bad options exit with code 2, name the option and write
+nothing; a short run writes gauges.csv (t,x,eta), profile.csv (t,x,y), metrics.csv, the ParaView
+series and the PNG snapshots, and ends with the summary line; plot_beach.py overlays profiles.
+
+usage: check_beach.py OPEN_BEACH SEAWALL PLOT_BEACH_PY WORK_DIR
+"""
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+open_beach, seawall, plot, work = sys.argv[1], sys.argv[2], sys.argv[3], Path(sys.argv[4])
+work.mkdir(parents=True, exist_ok=True)
+failures = 0
+
+
+def report(ok, what, detail=""):
+    global failures
+    failures += not ok
+    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
+
+
+bad = [  # (driver, arguments, text the message must contain)
+    (open_beach, ["--tau-b", "-1"], "--tau-b"),
+    (open_beach, ["--mu-b", "0"], "--mu-b"),
+    (open_beach, ["--sand-density", "0"], "--sand-density"),
+    (open_beach, ["--wave-period", "0"], "--wave-period"),
+    (open_beach, ["--wave-amplitude", "-1"], "--wave-amplitude"),
+    (open_beach, ["--depth", "-0.6"], "--depth"),
+    (open_beach, ["--slope", "0.5"], "slope"),          # the beach would rise above the walls
+    (open_beach, ["--toe", "30"], "toe"),               # beyond the far wall
+    (open_beach, ["--sand-thickness", "-1"], "--sand-thickness"),
+    (open_beach, ["--dx", "0.5"], "dx"),                # more than depth / 4
+    (open_beach, ["--dt", "0"], "--dt"),
+    (open_beach, ["--t-end", "0"], "--t-end"),
+    (open_beach, ["--gauges", "2,99"], "--gauges"),     # outside the flume
+    (open_beach, ["--gauges", "2,x"], "--gauges"),
+    (open_beach, ["--solver", "sph"], "--solver"),
+    (open_beach, ["--threads", "-1"], "--threads"),
+    (open_beach, ["--tau_b", "250"], "--tau_b"),        # a typo
+    (seawall, ["--seawall-x", "3"], "seawall"),         # before the toe
+    (seawall, ["--seawall-x", "17"], "seawall"),        # beyond the far wall
+]
+for k, (exe, args, needle) in enumerate(bad):
+    out = work / f"bad_{k}"
+    run = subprocess.run([exe, *args, "--out", str(out)], capture_output=True, text=True, timeout=60)
+    report(run.returncode == 2 and needle in run.stderr and not out.exists(), f"{Path(exe).name} {' '.join(args)}",
+           f"exit {run.returncode}: {run.stderr.strip()}")
+
+summary = re.compile(r"^summary: particles=\d+ steps=\d+ sim_time=[0-9.e+-]+ wall_s=[0-9.e+-]+ particle_steps_per_s=[0-9.e+-]+$",
+                     re.M)
+for exe in (open_beach, seawall):
+    name = Path(exe).name
+    out = work / name
+    run = subprocess.run([exe, "--quick", "--t-end", "0.3", "--vtu-every", "0.15", "--gauges", "1,2.5", "--threads", "1",
+                          "--out", str(out)], capture_output=True, text=True, timeout=300)
+    report(run.returncode == 0 and summary.search(run.stderr) is not None, f"{name} short run", run.stderr.strip()[-300:])
+    for file, header in (("gauges.csv", "t,x,eta"), ("profile.csv", "t,x,y"),
+                         ("metrics.csv", "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change")):
+        path = out / file
+        first = path.read_text().splitlines()[0] if path.exists() else ""
+        report(first.startswith(header), f"{name} {file} header", first)
+    gauge_rows = (out / "gauges.csv").read_text().splitlines()[1:] if (out / "gauges.csv").exists() else []
+    report(len(gauge_rows) == 2 * 4, f"{name} gauges.csv rows (2 gauges x 4 times)", str(len(gauge_rows)))
+    vtus = sorted(out.glob("particles_*.vtu"))
+    report((out / "particles.pvd").exists() and len(vtus) == 3, f"{name} VTU series", f"{len(vtus)} files")
+    pngs = sorted(out.glob("snapshot_*.png"))
+    report(len(pngs) == 3 and all(p.read_bytes()[:4] == b"\x89PNG" for p in pngs), f"{name} snapshots", f"{len(pngs)} PNGs")
+
+fig = work / "profiles.png"
+run = subprocess.run(["/usr/bin/python3", plot, "profiles", str(fig), "0.6", f"{work / 'open_beach'}=open",
+                      f"{work / 'seawall'}=seawall"], capture_output=True, text=True, timeout=120)
+report(run.returncode == 0 and fig.exists() and fig.read_bytes()[:4] == b"\x89PNG", "plot_beach.py profiles overlay",
+       run.stderr.strip()[-300:])
+sys.exit(1 if failures else 0)
