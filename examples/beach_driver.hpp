@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <shoal/integrators/three_step_isph.hpp>
@@ -23,11 +24,11 @@
 namespace beach {
 
 struct Options {
-    std::string solver = "wcsph", out, gauges = "2,4,6,8,10";
+    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", restart;
     shoal::BeachGeometry geometry{};
     shoal::BeachMaterials materials{};
     double wave_amplitude = 1.0, wave_period = 1.0;  // wave-maker velocity u(t) = A sin(2 pi t / T)
-    double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1;
+    double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1, checkpoint_every = 0;
     std::optional<double> dt;
     int threads = 0;
     bool quick = false, no_pictures = false;
@@ -81,6 +82,23 @@ int simulate(const char* program, const Options& opt) {
     const std::vector<double> gauges = parse_gauges(opt.gauges, opt.geometry.length);
     if (!(opt.vtu_every > 0)) shoal::throw_invalid("option --vtu-every", opt.vtu_every, "> 0 s");
     shoal::BeachFlume<Solver> flume(opt.geometry, opt.materials, wave, so);  // validates everything before any file
+    std::optional<double> t_restart;
+    if (!opt.restart.empty()) {  // the flume above still gives the starting profile the metrics compare with
+        try {
+            shoal::read_checkpoint(opt.restart, flume.state(), shoal::checkpoint_signature<Solver>());
+        } catch (const shoal::checkpoint_error& e) {
+            throw shoal::invalid_argument(std::string("option --restart: ") + e.what());
+        }
+        if (flume.state().particles.size() != flume.scene().water + flume.scene().sand + flume.scene().walls)
+            shoal::throw_invalid("option --restart", static_cast<double>(flume.state().particles.size()),
+                                 "a checkpoint of this flume (" + std::to_string(flume.scene().water + flume.scene().sand + flume.scene().walls) +
+                                     " particles): give the options of the run that wrote it");
+        t_restart = flume.state().time;
+        if (!(opt.t_end > *t_restart))
+            shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
+    }
+    run.checkpoint_every = opt.checkpoint_every;
+    run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
     const auto sand0 = flume.phase_totals(1);
     std::fprintf(stderr, "%s: %zu water + %zu sand = %zu fluid particles, %zu wall (%zu piston); shoreline at %.3f m\n", program,
                  flume.scene().water, flume.scene().sand, flume.scene().water + flume.scene().sand, flume.scene().walls,
@@ -89,15 +107,22 @@ int simulate(const char* program, const Options& opt) {
     namespace fs = std::filesystem;
     const fs::path out(opt.out);
     fs::create_directories(out);
-    shoal::CsvWriter gauge_csv(out / "gauges.csv", "t,x,eta");
-    shoal::CsvWriter profile_csv(out / "profile.csv", "t,x,y");
-    shoal::CsvWriter metrics_csv(out / "metrics.csv",
-                                 "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change,sand_particles,"
-                                 "sand_mass_change,water_mean_density_error");
-    shoal::PvdSeries series(out / "particles.pvd");
-    double next_vtu = 0;
+    // A restart continues the files of the run it resumes (rows after the checkpoint dropped).
+    const auto csv = [&](const char* name, const std::string& header) {
+        return t_restart ? shoal::CsvWriter::resume(out / name, header, *t_restart) : shoal::CsvWriter(out / name, header);
+    };
+    shoal::CsvWriter gauge_csv = csv("gauges.csv", "t,x,eta");
+    shoal::CsvWriter profile_csv = csv("profile.csv", "t,x,y");
+    shoal::CsvWriter metrics_csv = csv("metrics.csv",
+                                       "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change,sand_particles,"
+                                       "sand_mass_change,water_mean_density_error");
+    shoal::PvdSeries series = t_restart ? shoal::PvdSeries::resume(out / "particles.pvd", *t_restart) : shoal::PvdSeries(out / "particles.pvd");
+    double next_vtu = t_restart ? (std::floor(*t_restart / opt.vtu_every + 1e-9) + 1) * opt.vtu_every : 0.0;
+    bool skip_first = t_restart.has_value();  // the resumed state's rows are already in the files
+    const shoal::StopOnSignals stop_on_signals;  // SIGINT/SIGTERM: final checkpoint, exit 130/143
     const double rho_w = opt.materials.water_density;
     const auto summary = shoal::run(flume.solver(), flume.state(), run, [&](const auto& s) {
+        if (std::exchange(skip_first, false)) return;
         for (double x : gauges) gauge_csv.row(s.time, x, flume.surface_elevation(x));
         const auto profile = flume.profile();
         for (std::size_t k = 0; k < profile.size(); ++k) profile_csv.row(s.time, profile.x(k), profile.y[k]);
@@ -165,6 +190,8 @@ inline int main(int argc, char** argv, const char* program, const char* about, O
         .text("gauges", opt.gauges, "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e5)
+        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)")
         .text("out", opt.out, "output folder")
         .flag("quick", opt.quick, "short coarse preset for CI and a first look: dx 0.08 m, t-end 3 s")
         .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots");

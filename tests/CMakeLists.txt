@@ -16,6 +16,7 @@ shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighb
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp)
 shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp integrators/test_reproducibility.cpp)
 shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp operators/test_shear_rate.cpp)
+shoal_add_test_suite(test_io io/test_checkpoint.cpp)
 
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
 # The experimental data live outside the repository, in ../shared/data/validation.
@@ -89,4 +90,8 @@ if(SHOAL_BUILD_EXAMPLES)
             $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> ${PROJECT_SOURCE_DIR}/examples/plot_beach.py
             ${CMAKE_CURRENT_BINARY_DIR}/driver_beach)
   set_tests_properties(driver_beach PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME driver_beach_signal_and_restart
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_restart.py
+            $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> ${CMAKE_CURRENT_BINARY_DIR}/driver_restart)
+  set_tests_properties(driver_beach_signal_and_restart PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()

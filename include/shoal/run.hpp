@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
+#include <filesystem>
 #include <cstddef>
 #include <cstdio>
 #include <limits>
@@ -17,6 +19,7 @@
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
 #include "shoal/integrators/time_step.hpp"
+#include "shoal/io/checkpoint.hpp"
 
 namespace shoal {
 
@@ -26,10 +29,15 @@ struct RunOptions {
     TimeStepControl time_step = AdaptiveTimeStep{};  ///< adaptive (default) or fixed
     double output_every = 0.0;                       ///< s between outputs (0: first and last state only)
     double progress_every_s = 5.0;                   ///< wall seconds between progress lines on stderr (0: none)
+    double checkpoint_every = 0.0;                   ///< simulated s between checkpoints (0: none)
+    std::filesystem::path checkpoint_file;           ///< where checkpoints go (empty: none, not even on a signal)
 
     void validate() const {
         require_positive("t_end", t_end);
         require_non_negative("output_every", output_every);
+        require_non_negative("checkpoint_every", checkpoint_every);
+        if (checkpoint_every > 0 && checkpoint_file.empty())
+            throw_invalid("checkpoint_every", checkpoint_every, "0 unless a checkpoint file is given");
         require_non_negative("progress_every_s", progress_every_s);
         std::visit([](const auto& c) { c.validate(); }, time_step);
     }
@@ -55,6 +63,16 @@ struct RunSummary {
 };
 
 namespace detail {
+/// The signal that asked the run to stop (0: none); set by StopOnSignals' handler.
+inline volatile std::sig_atomic_t stop_signal = 0;
+extern "C" inline void record_stop_signal(int signal_number) { stop_signal = signal_number; }
+
+/// The first multiple of `every` after `time` (outputs and checkpoints fall on multiples of
+/// their interval, so a restarted run takes the same steps as an uninterrupted one).
+inline double next_multiple(double time, double every) {
+    return (std::floor(time / every + 1e-9) + 1) * every;
+}
+
 /// Throws numerical_failure naming the first particle whose position or velocity is not finite.
 template <class P>
 void check_finite(const P& p, std::size_t step, double time) {
@@ -71,6 +89,24 @@ void check_finite(const P& p, std::size_t step, double time) {
 }
 }  // namespace detail
 
+/// \brief While alive, SIGINT and SIGTERM ask `run` to stop after the current step: it writes a
+/// final checkpoint (when it keeps them) and throws `interrupted`. The previous handlers come
+/// back on destruction.
+class StopOnSignals {
+public:
+    StopOnSignals() : old_int_(std::signal(SIGINT, detail::record_stop_signal)), old_term_(std::signal(SIGTERM, detail::record_stop_signal)) {}
+    ~StopOnSignals() {
+        std::signal(SIGINT, old_int_);
+        std::signal(SIGTERM, old_term_);
+    }
+    StopOnSignals(const StopOnSignals&) = delete;
+    StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+private:
+    void (*old_int_)(int);
+    void (*old_term_)(int);
+};
+
 /// \brief Advances `state` to `options.t_end`. `on_output(state)` is called for the initial
 /// state, at every multiple of `output_every` (the step is shortened to land on it) and at the end.
 template <class Solver, class OnOutput>
@@ -83,7 +119,9 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
     summary.particles = state.particles.size();
     const double t0 = state.time;
     const double eps = 1e-12 * std::max(1.0, options.t_end);
-    double next_output = options.output_every > 0 ? t0 + options.output_every : options.t_end;
+    double next_output = options.output_every > 0 ? detail::next_multiple(t0, options.output_every) : options.t_end;
+    double next_checkpoint = options.checkpoint_every > 0 ? detail::next_multiple(t0, options.checkpoint_every) : options.t_end * 2;
+    const std::string signature = checkpoint_signature<Solver>();
     on_output(static_cast<const typename Solver::state_type&>(state));
     const std::size_t first_step = state.step;
     while (state.time < options.t_end - eps) {
@@ -103,7 +141,22 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
         }
         if (state.time >= target - eps && state.time < options.t_end - eps) {
             on_output(static_cast<const typename Solver::state_type&>(state));
-            next_output += options.output_every;
+            next_output = detail::next_multiple(state.time, options.output_every);
+        }
+        if (state.time >= next_checkpoint - eps) {
+            write_checkpoint(options.checkpoint_file, state, signature);
+            next_checkpoint = detail::next_multiple(state.time, options.checkpoint_every);
+        }
+        if (const int signal_number = detail::stop_signal) {
+            detail::stop_signal = 0;
+            std::string where;
+            if (!options.checkpoint_file.empty()) {
+                write_checkpoint(options.checkpoint_file, state, signature);
+                where = "; checkpoint written to '" + options.checkpoint_file.string() + "'";
+            }
+            throw interrupted("shoal: stopped by signal " + std::to_string(signal_number) + " after step " +
+                                  std::to_string(state.step) + " at t = " + detail::to_text(state.time) + " s" + where,
+                              signal_number);
         }
         const auto now = clock::now();
         if (options.progress_every_s > 0 && std::chrono::duration<double>(now - last_progress).count() >= options.progress_every_s) {

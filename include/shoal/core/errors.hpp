@@ -38,6 +38,16 @@ public:
     using error::error;
 };
 
+/// \brief A run stopped by SIGINT or SIGTERM (after writing its final checkpoint, if it keeps one).
+class interrupted : public error {
+public:
+    interrupted(const std::string& what, int signal_number) : error(what), signal_(signal_number) {}
+    [[nodiscard]] int signal_number() const { return signal_; }
+
+private:
+    int signal_;
+};
+
 /// \brief Reading or writing a file failed.
 class io_error : public error {
 public:

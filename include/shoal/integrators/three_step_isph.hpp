@@ -213,13 +213,15 @@ public:
     }
 
     /// \brief Computes the summation density and classifies particles; called by the first step.
+    /// A state that has already taken steps (one read from a checkpoint) keeps the density it
+    /// carries, the rho* of its last step, so that a restarted run continues bit-identically.
     void initialise(state_type& state) {
         auto& p = state.particles;
         detail::check_scene(p, hood_.domain());
         detail::check_phases(p, phase_count_v<Rheology>);
         resize_scratch(p.size());
         hood_.update(p[field::position]);
-        density(p[field::mass], p[field::density]);
+        if (state.step == 0) density(p[field::mass], p[field::density]);
         initialised_ = true;
     }
 

@@ -146,8 +146,9 @@ private:
 };
 
 /// \brief Runs a driver body and maps shoal's exceptions to the drivers' exit codes: 2 for bad
-/// input (`invalid_argument`, the run never started), 3 for a numerical failure or any other
-/// error; the message goes to stderr prefixed with the program name.
+/// input (`invalid_argument`, the run never started), 128 + the signal number for a run stopped
+/// by SIGINT or SIGTERM (`interrupted`, 130 or 143, as shells report it), 3 for a numerical
+/// failure or any other error; the message goes to stderr prefixed with the program name.
 template <class Body>
 int driver_main(const char* program, Body&& body) {
     try {
@@ -155,6 +156,9 @@ int driver_main(const char* program, Body&& body) {
     } catch (const invalid_argument& e) {
         std::fprintf(stderr, "%s: %s\n", program, e.what());
         return 2;
+    } catch (const interrupted& e) {
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
+        return 128 + e.signal_number();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s: %s\n", program, e.what());
         return 3;

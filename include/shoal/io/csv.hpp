@@ -1,13 +1,17 @@
 #pragma once
 /// \file
 /// \brief A small CSV time-series writer (header first; one row per call; flushed per row so a
-/// crashed run keeps what it wrote).
+/// crashed run keeps what it wrote), which can resume a file after a restart.
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "shoal/core/errors.hpp"
+#include "shoal/io/atomic_file.hpp"
 
 namespace shoal {
 
@@ -19,6 +23,28 @@ public:
         out_ << header << '\n';
         out_.flush();
     }
+    /// \brief Continues `path` after a restart at time `t_restart`: keeps its header (which must be
+    /// `header`) and the rows whose first column (the time) is <= t_restart, drops later ones (the
+    /// interrupted run went on past its checkpoint), then appends. A missing file starts afresh.
+    static CsvWriter resume(const std::filesystem::path& path, const std::string& header, double t_restart) {
+        std::ifstream in(path);
+        if (!in) return CsvWriter(path, header);
+        std::string line;
+        std::getline(in, line);
+        if (line != header)
+            throw io_error("shoal: cannot resume '" + path.string() + "': its header is '" + line + "', expected '" + header + "'");
+        std::vector<std::string> kept{line};
+        while (std::getline(in, line)) {
+            const double t = std::strtod(line.c_str(), nullptr);
+            if (t <= t_restart + 1e-9 * (1 + std::abs(t_restart))) kept.push_back(line);
+        }
+        in.close();
+        write_file_atomically(path, [&](std::ostream& os) {
+            for (const auto& l : kept) os << l << '\n';
+        });
+        return CsvWriter(path);
+    }
+
     template <class... Values>
     void row(const Values&... values) {
         int k = 0;
@@ -29,6 +55,10 @@ public:
     }
 
 private:
+    explicit CsvWriter(const std::filesystem::path& path) : out_(path, std::ios::app) {
+        if (!out_) throw io_error("shoal: cannot open '" + path.string() + "' for appending");
+        out_.precision(10);
+    }
     std::ofstream out_;
 };
 

@@ -4,7 +4,10 @@
 /// field of the particle storage written as point data, and a PVD series that indexes them.
 
 #include <cstdint>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -110,6 +113,22 @@ void write_vtu(const std::filesystem::path& path, const P& particles) {
 class PvdSeries {
 public:
     explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
+    /// \brief Continues the series in `path` after a restart at `t_restart`: keeps the entries at
+    /// times <= t_restart (as this class wrote them), drops later ones.
+    static PvdSeries resume(std::filesystem::path path, double t_restart) {
+        PvdSeries series(path);
+        std::ifstream in(path);
+        std::string line;
+        while (std::getline(in, line)) {
+            const auto t_at = line.find("timestep=\""), f_at = line.find("file=\"");
+            if (t_at == std::string::npos || f_at == std::string::npos) continue;
+            const double t = std::strtod(line.c_str() + t_at + 10, nullptr);
+            const auto f_end = line.find('"', f_at + 6);
+            if (t <= t_restart + 1e-9 * (1 + std::abs(t_restart)) && f_end != std::string::npos)
+                series.entries_.emplace_back(t, line.substr(f_at + 6, f_end - f_at - 6));
+        }
+        return series;
+    }
     void add(double time, const std::string& vtu_name) {
         entries_.emplace_back(time, vtu_name);
         write_file_atomically(path_, [&](std::ostream& os) {

@@ -1,0 +1,237 @@
+#pragma once
+/// \file
+/// \brief Checkpoints: the whole simulation state (every particle field, time, step) in a
+/// versioned binary file, written atomically, read back bit for bit, and refused with a clear
+/// error when truncated, corrupted or written by another build of the solver.
+///
+/// Format, version 1 (host byte order, recorded by an endianness tag):
+///
+///     "SHOALCKP"                      8 bytes
+///     u32 format version (1), u32 endianness tag 0x01020304
+///     u32 dimension, u32 scalar bytes (4 float, 8 double)
+///     u32 n, n bytes: policy signature (the solver type, see checkpoint_signature)
+///     u64 particle count, f64 time, u64 step
+///     u32 field count; per field: u32 n, n bytes name, u32 bytes per value, count x value bytes
+///     u64 FNV-1a checksum of every byte before it
+///
+/// The solvers keep no state between steps beyond the particle fields, time and step (ISPH
+/// warm-starts its pressure solve from the pressure field), so a run restarted from a checkpoint
+/// continues bit-identically.
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <typeinfo>
+#include <vector>
+
+#include "shoal/core/errors.hpp"
+#include "shoal/core/fields.hpp"
+#include "shoal/core/vec.hpp"
+#include "shoal/io/atomic_file.hpp"
+
+namespace shoal {
+
+/// \brief A checkpoint that cannot be used: unreadable, truncated, corrupted, another format
+/// version, or written by a different solver composition, dimension or scalar type.
+class checkpoint_error : public io_error {
+public:
+    using io_error::io_error;
+};
+
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+
+/// \brief The solver composition a checkpoint belongs to: its name and full type (every policy).
+template <class Solver>
+std::string checkpoint_signature() {
+    return std::string(Solver::name) + ":" + typeid(Solver).name();
+}
+
+namespace detail {
+
+inline constexpr char checkpoint_magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', 'P'};
+inline constexpr std::uint32_t endianness_tag = 0x01020304;
+
+/// FNV-1a, 64 bit.
+inline std::uint64_t fnv1a(const std::vector<char>& bytes, std::size_t count) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (std::size_t k = 0; k < count; ++k) {
+        h ^= static_cast<unsigned char>(bytes[k]);
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+class ByteWriter {
+public:
+    template <class T>
+    void put(const T& value) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        const auto* p = reinterpret_cast<const char*>(&value);
+        bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    }
+    void put_bytes(const void* data, std::size_t n) {
+        const auto* p = static_cast<const char*>(data);
+        bytes_.insert(bytes_.end(), p, p + n);
+    }
+    void put_text(std::string_view s) {
+        put(static_cast<std::uint32_t>(s.size()));
+        put_bytes(s.data(), s.size());
+    }
+    std::vector<char>& bytes() { return bytes_; }
+
+private:
+    std::vector<char> bytes_;
+};
+
+class ByteReader {
+public:
+    ByteReader(const std::vector<char>& bytes, std::size_t end, std::string file) : bytes_(bytes), end_(end), file_(std::move(file)) {}
+    template <class T>
+    T get(const char* what) {
+        T value;
+        get_bytes(&value, sizeof(T), what);
+        return value;
+    }
+    void get_bytes(void* out, std::size_t n, const char* what) {
+        if (n > end_ - pos_) fail(std::string("truncated while reading ") + what);
+        std::memcpy(out, bytes_.data() + pos_, n);
+        pos_ += n;
+    }
+    std::string get_text(const char* what) {
+        const auto n = get<std::uint32_t>(what);
+        if (n > end_ - pos_) fail(std::string("truncated while reading ") + what);
+        std::string s(bytes_.data() + pos_, n);
+        pos_ += n;
+        return s;
+    }
+    [[nodiscard]] bool at_end() const { return pos_ == end_; }
+    [[noreturn]] void fail(const std::string& why) const { throw checkpoint_error("shoal: checkpoint '" + file_ + "': " + why); }
+
+private:
+    const std::vector<char>& bytes_;
+    std::size_t end_, pos_ = 0;
+    std::string file_;
+};
+
+// A field's values are stored as their raw bytes: scalars, enums and fixed-size Eigen vectors
+// and matrices (contiguous scalars, no padding).
+template <class T>
+constexpr bool raw_storable() {
+    if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>)
+        return sizeof(T) == static_cast<std::size_t>(T::SizeAtCompileTime) * sizeof(typename T::Scalar);
+    else
+        return std::is_trivially_copyable_v<T>;
+}
+
+template <class P, class F>
+void write_field(ByteWriter& w, const P& particles) {
+    using T = typename P::template value_t<F>;
+    static_assert(raw_storable<T>(), "shoal: a checkpointed field must be stored as plain bytes");
+    w.put_text(F::name);
+    w.put(static_cast<std::uint32_t>(sizeof(T)));
+    const auto values = particles[F{}];
+    w.put_bytes(values.data(), values.size() * sizeof(T));
+}
+
+template <class P, class F>
+void read_field(ByteReader& r, P& particles) {
+    using T = typename P::template value_t<F>;
+    const std::string name = r.get_text("a field name");
+    if (name != F::name) r.fail("expected field '" + std::string(F::name) + "', found '" + name + "' (another field layout)");
+    const auto bytes = r.get<std::uint32_t>("a field's value size");
+    if (bytes != sizeof(T))
+        r.fail("field '" + name + "' has " + std::to_string(bytes) + "-byte values, this build expects " + std::to_string(sizeof(T)));
+    auto values = particles[F{}];
+    r.get_bytes(values.data(), values.size() * sizeof(T), ("field '" + name + "'").c_str());
+}
+
+template <class P, class... Fields>
+void write_fields(ByteWriter& w, const P& particles, FieldList<Fields...>) {
+    w.put(static_cast<std::uint32_t>(sizeof...(Fields)));
+    (write_field<P, Fields>(w, particles), ...);
+}
+template <class P, class... Fields>
+void read_fields(ByteReader& r, P& particles, FieldList<Fields...>) {
+    const auto count = r.get<std::uint32_t>("the field count");
+    if (count != sizeof...(Fields))
+        r.fail("it holds " + std::to_string(count) + " fields, this solver carries " + std::to_string(sizeof...(Fields)));
+    (read_field<P, Fields>(r, particles), ...);
+}
+
+}  // namespace detail
+
+/// \brief Writes `state` (particles, time, step) to `path` atomically (temporary file, flush,
+/// rename): a crash while writing leaves the previous checkpoint intact.
+template <class State>
+void write_checkpoint(const std::filesystem::path& path, const State& state, std::string_view signature) {
+    using P = decltype(state.particles);
+    detail::ByteWriter w;
+    w.put_bytes(detail::checkpoint_magic, sizeof detail::checkpoint_magic);
+    w.put(checkpoint_format_version);
+    w.put(detail::endianness_tag);
+    w.put(static_cast<std::uint32_t>(P::dim));
+    w.put(static_cast<std::uint32_t>(sizeof(typename P::scalar_type)));
+    w.put_text(signature);
+    w.put(static_cast<std::uint64_t>(state.particles.size()));
+    w.put(static_cast<double>(state.time));
+    w.put(static_cast<std::uint64_t>(state.step));
+    detail::write_fields(w, state.particles, typename P::fields{});
+    const std::uint64_t sum = detail::fnv1a(w.bytes(), w.bytes().size());
+    w.put(sum);
+    write_file_atomically(path, [&](std::ostream& out) { out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size())); });
+}
+
+/// \brief Replaces `state` by the checkpoint in `path`, after checking its checksum, format
+/// version, byte order, dimension, scalar type, policy signature and layout. Throws
+/// checkpoint_error (and leaves `state` untouched) when any of them does not match.
+template <class State>
+void read_checkpoint(const std::filesystem::path& path, State& state, std::string_view signature) {
+    using P = decltype(state.particles);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw checkpoint_error("shoal: cannot open checkpoint '" + path.string() + "'");
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string file = path.string();
+    constexpr std::size_t sum_bytes = sizeof(std::uint64_t);
+    if (bytes.size() < sizeof detail::checkpoint_magic + sum_bytes ||
+        std::memcmp(bytes.data(), detail::checkpoint_magic, sizeof detail::checkpoint_magic) != 0)
+        throw checkpoint_error("shoal: checkpoint '" + file + "': not a shoal checkpoint (no SHOALCKP header)");
+    detail::ByteReader r(bytes, bytes.size() - sum_bytes, file);
+    char magic[8];
+    r.get_bytes(magic, sizeof magic, "the header");
+    const auto version = r.get<std::uint32_t>("the format version");
+    if (version != checkpoint_format_version)
+        r.fail("format version " + std::to_string(version) + ", this build reads version " + std::to_string(checkpoint_format_version));
+    if (r.get<std::uint32_t>("the byte order") != detail::endianness_tag) r.fail("written with another byte order");
+    std::uint64_t stored_sum;
+    std::memcpy(&stored_sum, bytes.data() + bytes.size() - sum_bytes, sum_bytes);
+    if (detail::fnv1a(bytes, bytes.size() - sum_bytes) != stored_sum) r.fail("checksum mismatch (truncated or corrupted)");
+    const auto dim = r.get<std::uint32_t>("the dimension");
+    if (dim != static_cast<std::uint32_t>(P::dim))
+        r.fail("dimension " + std::to_string(dim) + ", this solver is " + std::to_string(P::dim) + "D");
+    const auto scalar = r.get<std::uint32_t>("the scalar type");
+    if (scalar != sizeof(typename P::scalar_type))
+        r.fail(std::string("scalar type ") + (scalar == 4 ? "float" : scalar == 8 ? "double" : std::to_string(scalar) + "-byte") +
+               ", this solver uses " + (sizeof(typename P::scalar_type) == 4 ? "float" : "double"));
+    const std::string stored_signature = r.get_text("the policy signature");
+    if (stored_signature != signature)
+        r.fail("written by another solver composition ('" + stored_signature + "'), this run is '" + std::string(signature) + "'");
+    const auto count = r.get<std::uint64_t>("the particle count");
+    if (count > bytes.size() / sizeof(typename P::vec_type))  // every particle stores at least its position
+        r.fail("particle count " + std::to_string(count) + " does not fit in " + std::to_string(bytes.size()) + " bytes");
+    P particles(static_cast<std::size_t>(count));
+    const auto time = r.get<double>("the time");
+    const auto step = r.get<std::uint64_t>("the step");
+    detail::read_fields(r, particles, typename P::fields{});
+    if (!r.at_end()) r.fail("unexpected bytes after the last field");
+    state.particles = std::move(particles);
+    state.time = time;
+    state.step = static_cast<std::size_t>(step);
+}
+
+}  // namespace shoal

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""A beach run killed with SIGINT or SIGTERM writes a final checkpoint and exits with 130 / 143;
+restarted from it (--restart) it ends with the same files, byte for byte, as an uninterrupted
+run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot. A mismatched checkpoint is
+refused with exit code 2 and a message naming --restart.
+
+usage: check_restart.py OPEN_BEACH SEAWALL WORK_DIR
+"""
+import filecmp
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+open_beach, seawall, work = sys.argv[1], sys.argv[2], Path(sys.argv[3])
+shutil.rmtree(work, ignore_errors=True)
+work.mkdir(parents=True)
+common = ["--quick", "--t-end", "0.8", "--vtu-every", "0.4", "--no-pictures", "--threads", "1"]
+failures = 0
+
+
+def report(ok, what, detail=""):
+    global failures
+    failures += not ok
+    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
+
+
+whole = work / "whole"
+run = subprocess.run([open_beach, *common, "--out", str(whole)], capture_output=True, text=True, timeout=300)
+report(run.returncode == 0, "uninterrupted run", run.stderr.strip()[-200:])
+
+for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+    out = work / f"stopped_{sig.name}"
+    child = subprocess.Popen([open_beach, *common, "--checkpoint-every", "0.1", "--out", str(out)], stderr=subprocess.PIPE,
+                             text=True)
+    metrics = out / "metrics.csv"
+    deadline = time.time() + 120
+    while time.time() < deadline:  # wait until the run is well under way (a few metrics rows)
+        if metrics.exists() and len(metrics.read_text().splitlines()) > 4:
+            break
+        time.sleep(0.05)
+    child.send_signal(sig)
+    _, err = child.communicate(timeout=120)
+    report(child.returncode == code and (out / "checkpoint.bin").exists() and "stopped by signal" in err,
+           f"{sig.name}: exit {child.returncode} (expected {code}), final checkpoint", err.strip()[-200:])
+    resumed = subprocess.run([open_beach, *common, "--out", str(out), "--restart", str(out / "checkpoint.bin")],
+                             capture_output=True, text=True, timeout=300)
+    report(resumed.returncode == 0, f"{sig.name}: restart", resumed.stderr.strip()[-200:])
+    last_vtu = sorted(whole.glob("particles_*.vtu"))[-1].name
+    for name in ("gauges.csv", "profile.csv", "metrics.csv", "particles.pvd", last_vtu):
+        report(filecmp.cmp(whole / name, out / name, shallow=False), f"{sig.name}: {name} identical to the uninterrupted run")
+
+# A checkpoint of another flume (the seawall) is refused before anything is written.
+wall = work / "wall"
+subprocess.run([seawall, *common, "--t-end", "0.1", "--checkpoint-every", "0.05", "--out", str(wall)], capture_output=True,
+               timeout=300)
+fresh = work / "refused"
+run = subprocess.run([open_beach, *common, "--out", str(fresh), "--restart", str(wall / "checkpoint.bin")], capture_output=True,
+                     text=True, timeout=300)
+report(run.returncode == 2 and "--restart" in run.stderr and not fresh.exists(), "a seawall checkpoint given to open_beach",
+       run.stderr.strip())
+run = subprocess.run([open_beach, *common, "--out", str(fresh), "--restart", str(work / "none.bin")], capture_output=True,
+                     text=True, timeout=300)
+report(run.returncode == 2 and "--restart" in run.stderr and not fresh.exists(), "a missing checkpoint", run.stderr.strip())
+sys.exit(1 if failures else 0)

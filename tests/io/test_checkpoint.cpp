@@ -1,0 +1,177 @@
+// Checkpoints: a run stopped by SIGINT writes a checkpoint, and restarted from it gives
+// bit-identical particle data to an uninterrupted run (WCSPH and ISPH, adaptive dt through
+// shoal::run, with outputs and periodic checkpoints), and a
+// truncated, corrupted or mismatched checkpoint is refused with a clear error.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/io/checkpoint.hpp"
+#include "shoal/run.hpp"
+#include "shoal/scenes/dam_break.hpp"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / "shoal_test_checkpoint";
+    fs::create_directories(dir);
+    return dir / name;
+}
+
+template <class Solver>
+typename Solver::state_type dam_break(const typename Solver::Options& o) {
+    typename Solver::state_type state;
+    shoal::build_dam_break(state.particles, shoal::DamBreakGeometry{}, static_cast<double>(o.sph.dx), o.sph.rho0,
+                           shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
+    return state;
+}
+
+// Every particle field of two states, byte for byte.
+template <class State>
+bool identical(const State& a, const State& b) {
+    if (a.particles.size() != b.particles.size() || a.time != b.time || a.step != b.step) return false;
+    const fs::path fa = scratch("a.ckp"), fb = scratch("b.ckp");
+    shoal::write_checkpoint(fa, a, "x");
+    shoal::write_checkpoint(fb, b, "x");
+    std::ifstream ia(fa, std::ios::binary), ib(fb, std::ios::binary);
+    const std::vector<char> ba((std::istreambuf_iterator<char>(ia)), {}), bb((std::istreambuf_iterator<char>(ib)), {});
+    return ba == bb;
+}
+
+shoal::RunOptions run_to(double t_end, const fs::path& checkpoint = {}) {
+    shoal::RunOptions r;
+    r.t_end = t_end;
+    r.output_every = 0.02;
+    r.progress_every_s = 0;
+    if (!checkpoint.empty()) {
+        r.checkpoint_every = 0.05;
+        r.checkpoint_file = checkpoint;
+    }
+    return r;
+}
+
+template <class Solver>
+void check_restart(const char* label, typename Solver::Options o) {
+    o.sph.dx = 0.1;
+    const fs::path file = scratch(std::string(label) + ".ckp");
+    fs::remove(file);
+    const double t_end = 0.3;
+    // Uninterrupted.
+    auto whole = dam_break<Solver>(o);
+    {
+        Solver solver(o);
+        shoal::run(solver, whole, run_to(t_end), [](const auto&) {});
+    }
+    // Interrupted by a real SIGINT once past 0.15 s: the run writes its checkpoint after the step
+    // and stops; then it restarts from the file in a fresh solver.
+    auto first = dam_break<Solver>(o);
+    {
+        Solver solver(o);
+        const shoal::StopOnSignals stop_on_signals;
+        bool raised = false;
+        CHECK_THROWS_AS(shoal::run(solver, first, run_to(t_end, file),
+                                   [&](const auto& s) {
+                                       if (s.time > 0.15 && !raised) {
+                                           raised = true;
+                                           std::raise(SIGINT);
+                                       }
+                                   }),
+                        shoal::interrupted);
+    }
+    const double t_half = first.time;
+    typename Solver::state_type resumed;
+    shoal::read_checkpoint(file, resumed, shoal::checkpoint_signature<Solver>());
+    CHECK(identical(resumed, first));
+    {
+        Solver solver(o);
+        shoal::run(solver, resumed, run_to(t_end), [](const auto&) {});
+    }
+    std::printf("%s: restarted at t = %.2f s (step %zu), at t = %.2f s after %zu steps: %s\n", label, t_half, first.step,
+                whole.time, whole.step, identical(resumed, whole) ? "bit-identical" : "DIFFERENT");
+    CHECK(resumed.step == whole.step);
+    CHECK(identical(resumed, whole));
+}
+
+}  // namespace
+
+TEST_CASE("a restarted WCSPH run is bit-identical to an uninterrupted one", "[io][checkpoint]") {
+    using Solver = shoal::WCSPH<2, double>;
+    Solver::Options o;
+    o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
+    check_restart<Solver>("wcsph", o);
+}
+
+TEST_CASE("a restarted ISPH run is bit-identical to an uninterrupted one", "[io][checkpoint]") {
+    using Solver = shoal::ConsistentISPH<2, double>;
+    check_restart<Solver>("isph", Solver::Options{});
+}
+
+TEST_CASE("bad checkpoints are refused with a clear error", "[io][checkpoint]") {
+    using Solver = shoal::WCSPH<2, double>;
+    Solver::Options o;
+    o.sph.dx = 0.2;
+    const auto state = dam_break<Solver>(o);
+    const std::string signature = shoal::checkpoint_signature<Solver>();
+    const fs::path good = scratch("good.ckp");
+    shoal::write_checkpoint(good, state, signature);
+    std::ifstream in(good, std::ios::binary);
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+    const auto write = [](const fs::path& path, const std::vector<char>& b) {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(b.data(), static_cast<std::streamsize>(b.size()));
+    };
+    Solver::state_type target;
+    target.time = 42;
+    const auto refused = [&](const fs::path& path, const std::string& needle, const std::string& sig) {
+        CHECK_THROWS_AS(shoal::read_checkpoint(path, target, sig), shoal::checkpoint_error);
+        CHECK_THROWS_WITH(shoal::read_checkpoint(path, target, sig), Contains(needle));
+        CHECK(target.time == 42);  // untouched
+        CHECK(target.particles.empty());
+    };
+    SECTION("it reads back when nothing is wrong") {
+        Solver::state_type back;
+        shoal::read_checkpoint(good, back, signature);
+        CHECK(identical(back, state));
+    }
+    SECTION("missing file") { refused(scratch("none.ckp"), "cannot open", signature); }
+    SECTION("not a checkpoint") {
+        write(scratch("text.ckp"), std::vector<char>(100, 'x'));
+        refused(scratch("text.ckp"), "not a shoal checkpoint", signature);
+    }
+    SECTION("truncated") {
+        write(scratch("short.ckp"), std::vector<char>(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2)));
+        refused(scratch("short.ckp"), "checksum", signature);
+    }
+    SECTION("one bit flipped in the data") {
+        auto b = bytes;
+        b[b.size() / 2] ^= 0x10;
+        write(scratch("flip.ckp"), b);
+        refused(scratch("flip.ckp"), "checksum", signature);
+    }
+    SECTION("another format version") {
+        auto b = bytes;
+        const std::uint32_t v = 7;
+        std::memcpy(b.data() + 8, &v, sizeof v);
+        write(scratch("version.ckp"), b);
+        refused(scratch("version.ckp"), "format version 7", signature);
+    }
+    SECTION("another solver composition") { refused(good, "another solver composition", shoal::checkpoint_signature<shoal::ConsistentISPH<2, double>>()); }
+    SECTION("another dimension or scalar type") {
+        shoal::WCSPH<3, double>::state_type s3;
+        CHECK_THROWS_WITH(shoal::read_checkpoint(good, s3, signature), Contains("dimension 2"));
+        shoal::WCSPH<2, float>::state_type sf;
+        CHECK_THROWS_WITH(shoal::read_checkpoint(good, sf, signature), Contains("scalar type double"));
+    }
+}
