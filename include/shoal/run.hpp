@@ -30,7 +30,7 @@ struct RunOptions {
     double output_every = 0.0;                       ///< s between outputs (0: first and last state only)
     double progress_every_s = 5.0;                   ///< wall seconds between progress lines on stderr (0: none)
     double checkpoint_every = 0.0;                   ///< simulated s between checkpoints (0: none)
-    std::filesystem::path checkpoint_file;           ///< where checkpoints go (empty: none, not even on a signal)
+    std::filesystem::path checkpoint_file{};         ///< where checkpoints go (empty: none, not even on a signal)
 
     void validate() const {
         require_positive("t_end", t_end);
