@@ -84,16 +84,11 @@ int simulate(const char* program, const Options& opt) {
     shoal::BeachFlume<Solver> flume(opt.geometry, opt.materials, wave, so);  // validates everything before any file
     std::optional<double> t_restart;
     if (!opt.restart.empty()) {  // the flume above still gives the starting profile the metrics compare with
-        try {
-            shoal::read_checkpoint(opt.restart, flume.state(), shoal::checkpoint_signature<Solver>());
-        } catch (const shoal::checkpoint_error& e) {
-            throw shoal::invalid_argument(std::string("option --restart: ") + e.what());
-        }
+        t_restart = shoal::restart_from(opt.restart, flume.state(), shoal::checkpoint_signature<Solver>());
         if (flume.state().particles.size() != flume.scene().water + flume.scene().sand + flume.scene().walls)
             shoal::throw_invalid("option --restart", static_cast<double>(flume.state().particles.size()),
                                  "a checkpoint of this flume (" + std::to_string(flume.scene().water + flume.scene().sand + flume.scene().walls) +
                                      " particles): give the options of the run that wrote it");
-        t_restart = flume.state().time;
         if (!(opt.t_end > *t_restart))
             shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
     }
@@ -108,15 +103,13 @@ int simulate(const char* program, const Options& opt) {
     const fs::path out(opt.out);
     fs::create_directories(out);
     // A restart continues the files of the run it resumes (rows after the checkpoint dropped).
-    const auto csv = [&](const char* name, const std::string& header) {
-        return t_restart ? shoal::CsvWriter::resume(out / name, header, *t_restart) : shoal::CsvWriter(out / name, header);
-    };
-    shoal::CsvWriter gauge_csv = csv("gauges.csv", "t,x,eta");
-    shoal::CsvWriter profile_csv = csv("profile.csv", "t,x,y");
-    shoal::CsvWriter metrics_csv = csv("metrics.csv",
-                                       "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change,sand_particles,"
-                                       "sand_mass_change,water_mean_density_error");
-    shoal::PvdSeries series = t_restart ? shoal::PvdSeries::resume(out / "particles.pvd", *t_restart) : shoal::PvdSeries(out / "particles.pvd");
+    auto gauge_csv = shoal::CsvWriter::open(out / "gauges.csv", "t,x,eta", t_restart);
+    auto profile_csv = shoal::CsvWriter::open(out / "profile.csv", "t,x,y", t_restart);
+    auto metrics_csv = shoal::CsvWriter::open(out / "metrics.csv",
+                                              "t,eroded_area,deposited_area,max_erosion_depth,shoreline_x,rms_profile_change,"
+                                              "sand_particles,sand_mass_change,water_mean_density_error",
+                                              t_restart);
+    auto series = shoal::PvdSeries::open(out / "particles.pvd", t_restart);
     double next_vtu = t_restart ? (std::floor(*t_restart / opt.vtu_every + 1e-9) + 1) * opt.vtu_every : 0.0;
     bool skip_first = t_restart.has_value();  // the resumed state's rows are already in the files
     const shoal::StopOnSignals stop_on_signals;  // SIGINT/SIGTERM: final checkpoint, exit 130/143

@@ -1,6 +1,7 @@
 // dam_break: the paper's validation problem. A water column (width a, height 2a by default
 // 1 m x 2 m) collapses in a tank; writes OUT/front.csv (t,front_x,column_height), VTU snapshots
-// with a ParaView series, and the summary line. Exit codes: 2 bad input, 3 numerical failure.
+// with a ParaView series, and the summary line. Exit codes: 2 bad input, 3 numerical failure,
+// 130/143 stopped by SIGINT/SIGTERM (after writing OUT/checkpoint.bin; --restart continues it).
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <vector>
 #include <string>
+#include <utility>
 
 #include <shoal/integrators/three_step_isph.hpp>
 #include <shoal/integrators/wcsph.hpp>
@@ -25,7 +27,8 @@ namespace {
 
 struct Options {
     std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
-    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
+    std::string restart;
+    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1, checkpoint_every = 0;
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
     int threads = 0;
@@ -78,22 +81,38 @@ int simulate(const Options& opt) {
     shoal::build_dam_break(state.particles, opt.geometry, opt.dx, so.sph.rho0, layers);
     Solver solver(so);
     if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, opt.geometry.column_height);
+    std::optional<double> t_restart;
+    if (!opt.restart.empty()) {
+        const std::size_t built = state.particles.size();
+        t_restart = shoal::restart_from(opt.restart, state, shoal::checkpoint_signature<Solver>());
+        if (state.particles.size() != built)
+            shoal::throw_invalid("option --restart", static_cast<double>(state.particles.size()),
+                                 "a checkpoint of this tank (" + std::to_string(built) + " particles): give the options of the run that wrote it");
+        if (!(opt.t_end > *t_restart))
+            shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
+    }
 
     shoal::RunOptions run;
     run.t_end = opt.t_end;
     run.output_every = opt.output_every;
     if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
+    run.checkpoint_every = opt.checkpoint_every;
+    run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
     run.validate();  // before anything is written
 
     const std::vector<double> probes = parse_heights(opt.probe_heights, opt.geometry.tank_height);
     std::filesystem::create_directories(opt.out);
-    shoal::CsvWriter front(std::filesystem::path(opt.out) / "front.csv", "t,front_x,column_height");
+    // A restart continues the files of the run it resumes (rows after the checkpoint dropped).
+    auto front = shoal::CsvWriter::open(std::filesystem::path(opt.out) / "front.csv", "t,front_x,column_height", t_restart);
     std::optional<shoal::CsvWriter> wall_pressure;
-    if (!probes.empty()) wall_pressure.emplace(std::filesystem::path(opt.out) / "wall_pressure.csv", "t,y,p");
+    if (!probes.empty()) wall_pressure.emplace(shoal::CsvWriter::open(std::filesystem::path(opt.out) / "wall_pressure.csv", "t,y,p", t_restart));
     const Kernel<2, double> kernel{};
-    shoal::PvdSeries series(std::filesystem::path(opt.out) / "particles.pvd");
-    double next_vtu = 0;
+    auto series = shoal::PvdSeries::open(std::filesystem::path(opt.out) / "particles.pvd", t_restart);
+    double next_vtu = t_restart ? (std::floor(*t_restart / opt.vtu_every + 1e-9) + 1) * opt.vtu_every : 0.0;
+    bool skip_first = t_restart.has_value();     // the resumed state's rows are already in the files
+    const shoal::StopOnSignals stop_on_signals;  // SIGINT/SIGTERM: final checkpoint, exit 130/143
     const auto summary = shoal::run(solver, state, run, [&](const auto& s) {
+        if (std::exchange(skip_first, false)) return;
         const auto f = shoal::measure_dam_break(s.particles, opt.dx);
         front.row(s.time, f.front_x, f.column_height);
         for (double y : probes)
@@ -143,7 +162,9 @@ int main(int argc, char** argv) {
         .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
-        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024);
+        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e4)
+        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
     return shoal::driver_main("dam_break", [&] {
         if (!cli.parse(argc, argv)) return 0;
         opt.geometry.validate();

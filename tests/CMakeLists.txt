@@ -92,7 +92,7 @@ if(SHOAL_BUILD_EXAMPLES)
   set_tests_properties(driver_beach PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME driver_beach_signal_and_restart
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_restart.py
-            $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> ${CMAKE_CURRENT_BINARY_DIR}/driver_restart)
+            $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/driver_restart)
   set_tests_properties(driver_beach_signal_and_restart PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME docs_options_table_current
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_options_doc.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

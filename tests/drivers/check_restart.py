@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """A beach run killed with SIGINT or SIGTERM writes a final checkpoint and exits with 130 / 143;
 restarted from it (--restart) it ends with the same files, byte for byte, as an uninterrupted
-run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot. A mismatched checkpoint is
+run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot (and for dam_break, front.csv). A mismatched checkpoint is
 refused with exit code 2 and a message naming --restart.
 
-usage: check_restart.py OPEN_BEACH SEAWALL WORK_DIR
+usage: check_restart.py OPEN_BEACH SEAWALL DAM_BREAK WORK_DIR
 """
 import filecmp
 import shutil
@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-open_beach, seawall, work = sys.argv[1], sys.argv[2], Path(sys.argv[3])
+open_beach, seawall, dam_break, work = sys.argv[1], sys.argv[2], sys.argv[3], Path(sys.argv[4])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 common = ["--quick", "--t-end", "0.8", "--vtu-every", "0.4", "--no-pictures", "--threads", "1"]
@@ -27,30 +27,38 @@ def report(ok, what, detail=""):
     print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
 
 
-whole = work / "whole"
-run = subprocess.run([open_beach, *common, "--out", str(whole)], capture_output=True, text=True, timeout=300)
-report(run.returncode == 0, "uninterrupted run", run.stderr.strip()[-200:])
 
-for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
-    out = work / f"stopped_{sig.name}"
-    child = subprocess.Popen([open_beach, *common, "--checkpoint-every", "0.1", "--out", str(out)], stderr=subprocess.PIPE,
-                             text=True)
-    metrics = out / "metrics.csv"
+
+def stop_and_restart(label, exe, args, files, every, sig, code, progress_file):
+    whole = work / f"{label}_whole"
+    if not whole.exists():
+        run = subprocess.run([exe, *args, "--out", str(whole)], capture_output=True, text=True, timeout=300)
+        report(run.returncode == 0, f"{label}: uninterrupted run", run.stderr.strip()[-200:])
+    out = work / f"{label}_stopped_{sig.name}"
+    child = subprocess.Popen([exe, *args, "--checkpoint-every", every, "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    progress = out / progress_file
     deadline = time.time() + 120
-    while time.time() < deadline:  # wait until the run is well under way (a few metrics rows)
-        if metrics.exists() and len(metrics.read_text().splitlines()) > 4:
+    while time.time() < deadline:  # wait until the run is well under way (a few output rows)
+        if progress.exists() and len(progress.read_text().splitlines()) > 4:
             break
         time.sleep(0.05)
     child.send_signal(sig)
     _, err = child.communicate(timeout=120)
     report(child.returncode == code and (out / "checkpoint.bin").exists() and "stopped by signal" in err,
-           f"{sig.name}: exit {child.returncode} (expected {code}), final checkpoint", err.strip()[-200:])
-    resumed = subprocess.run([open_beach, *common, "--out", str(out), "--restart", str(out / "checkpoint.bin")],
-                             capture_output=True, text=True, timeout=300)
-    report(resumed.returncode == 0, f"{sig.name}: restart", resumed.stderr.strip()[-200:])
-    last_vtu = sorted(whole.glob("particles_*.vtu"))[-1].name
-    for name in ("gauges.csv", "profile.csv", "metrics.csv", "particles.pvd", last_vtu):
-        report(filecmp.cmp(whole / name, out / name, shallow=False), f"{sig.name}: {name} identical to the uninterrupted run")
+           f"{label} {sig.name}: exit {child.returncode} (expected {code}), final checkpoint", err.strip()[-200:])
+    resumed = subprocess.run([exe, *args, "--out", str(out), "--restart", str(out / "checkpoint.bin")], capture_output=True,
+                             text=True, timeout=300)
+    report(resumed.returncode == 0, f"{label} {sig.name}: restart", resumed.stderr.strip()[-200:])
+    last_vtu = sorted(whole.glob("particles_*.vtu"), key=lambda p: int(p.stem.split("_")[1]))[-1].name
+    for name in (*files, "particles.pvd", last_vtu):
+        report(filecmp.cmp(whole / name, out / name, shallow=False), f"{label} {sig.name}: {name} identical to the uninterrupted run")
+
+
+for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+    stop_and_restart("open_beach", open_beach, common, ("gauges.csv", "profile.csv", "metrics.csv"), "0.1", sig, code,
+                     "metrics.csv")
+stop_and_restart("dam_break", dam_break, ["--dx", "0.1", "--t-end", "0.6", "--output-every", "0.02", "--vtu-every", "0.2",
+                                          "--threads", "1"], ("front.csv",), "0.1", signal.SIGINT, 130, "front.csv")
 
 # A checkpoint of another flume (the seawall) is refused before anything is written.
 wall = work / "wall"

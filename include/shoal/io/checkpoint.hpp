@@ -234,4 +234,18 @@ void read_checkpoint(const std::filesystem::path& path, State& state, std::strin
     state.step = static_cast<std::size_t>(step);
 }
 
+/// \brief For drivers: reads the checkpoint a `--restart FILE` option names into `state` and
+/// returns its time; an unusable file is bad input (invalid_argument naming the option), so the
+/// driver exits with code 2 before writing anything.
+template <class State>
+double restart_from(const std::filesystem::path& path, State& state, std::string_view signature,
+                    std::string_view option = "--restart") {
+    try {
+        read_checkpoint(path, state, signature);
+    } catch (const checkpoint_error& e) {
+        throw invalid_argument("option " + std::string(option) + ": " + e.what());
+    }
+    return state.time;
+}
+
 }  // namespace shoal

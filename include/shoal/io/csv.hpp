@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -43,6 +44,11 @@ public:
             for (const auto& l : kept) os << l << '\n';
         });
         return CsvWriter(path);
+    }
+
+    /// \brief A fresh file, or with `t_restart` the resumed one (see resume).
+    static CsvWriter open(const std::filesystem::path& path, const std::string& header, std::optional<double> t_restart) {
+        return t_restart ? resume(path, header, *t_restart) : CsvWriter(path, header);
     }
 
     template <class... Values>

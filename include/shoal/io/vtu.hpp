@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -128,6 +129,10 @@ public:
                 series.entries_.emplace_back(t, line.substr(f_at + 6, f_end - f_at - 6));
         }
         return series;
+    }
+    /// \brief A fresh series, or with `t_restart` the resumed one (see resume).
+    static PvdSeries open(std::filesystem::path path, std::optional<double> t_restart) {
+        return t_restart ? resume(std::move(path), *t_restart) : PvdSeries(std::move(path));
     }
     void add(double time, const std::string& vtu_name) {
         entries_.emplace_back(time, vtu_name);
