@@ -94,6 +94,7 @@ int simulate(const char* program, const Options& opt) {
     }
     run.checkpoint_every = opt.checkpoint_every;
     run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
+    run.failure_file = std::filesystem::path(opt.out) / "last_good_state.bin";  // written only on a numerical failure
     const auto sand0 = flume.phase_totals(1);
     std::fprintf(stderr, "%s: %zu water + %zu sand = %zu fluid particles, %zu wall (%zu piston); shoreline at %.3f m\n", program,
                  flume.scene().water, flume.scene().sand, flume.scene().water + flume.scene().sand, flume.scene().walls,

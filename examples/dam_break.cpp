@@ -98,6 +98,7 @@ int simulate(const Options& opt) {
     if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
     run.checkpoint_every = opt.checkpoint_every;
     run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
+    run.failure_file = std::filesystem::path(opt.out) / "last_good_state.bin";  // written only on a numerical failure
     run.validate();  // before anything is written
 
     const std::vector<double> probes = parse_heights(opt.probe_heights, opt.geometry.tank_height);

@@ -7,7 +7,8 @@ function(shoal_add_test_suite name)
   target_link_libraries(${name} PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
   # One OpenMP thread per test: ctest -j runs tests side by side, and oversubscribed OpenMP
   # threads that spin-wait slow everything down by an order of magnitude.
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
+  # -w NoTests: a ctest entry whose name Catch cannot match (a ";" in a test name) fails instead of passing empty.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
 shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp)
@@ -31,7 +32,7 @@ endif()
 add_executable(test_validation ${_validation_sources})
 target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
 target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
-catch_discover_tests(test_validation TEST_PREFIX "test_validation:" PROPERTIES LABELS "validation"
+catch_discover_tests(test_validation TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "validation"
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # Every public header compiles on its own: one generated translation unit per header.

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <variant>
@@ -31,6 +32,7 @@ struct RunOptions {
     double progress_every_s = 5.0;                   ///< wall seconds between progress lines on stderr (0: none)
     double checkpoint_every = 0.0;                   ///< simulated s between checkpoints (0: none)
     std::filesystem::path checkpoint_file{};         ///< where checkpoints go (empty: none, not even on a signal)
+    std::filesystem::path failure_file{};            ///< on a numerical failure the last good state goes here (a checkpoint; empty: not kept)
 
     void validate() const {
         require_positive("t_end", t_end);
@@ -122,19 +124,29 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
     double next_output = options.output_every > 0 ? detail::next_multiple(t0, options.output_every) : options.t_end;
     double next_checkpoint = options.checkpoint_every > 0 ? detail::next_multiple(t0, options.checkpoint_every) : options.t_end * 2;
     const std::string signature = checkpoint_signature<Solver>();
+    std::optional<typename Solver::state_type> last_good;  // the state before the step, when failure_file is set
     on_output(static_cast<const typename Solver::state_type&>(state));
     const std::size_t first_step = state.step;
     while (state.time < options.t_end - eps) {
         double dt = choose_time_step(options.time_step, solver.limits(state));
         const double target = std::min(next_output, options.t_end);
         if (state.time + dt > target - eps) dt = target - state.time;
+        if (!options.failure_file.empty()) last_good = state;  // reuses its storage after the first step
         try {
-            solver.step(state, dt);
-        } catch (const out_of_domain& e) {
-            throw numerical_failure("shoal: a particle left the domain in step " + std::to_string(state.step + 1) +
-                                    " at t = " + detail::to_text(state.time) + " s: " + e.what());
+            try {
+                solver.step(state, dt);
+            } catch (const out_of_domain& e) {
+                throw numerical_failure("shoal: a particle left the domain in step " + std::to_string(state.step + 1) +
+                                        " at t = " + detail::to_text(state.time) + " s: " + e.what());
+            }
+            detail::check_finite(state.particles, state.step, state.time);
+        } catch (const numerical_failure& e) {
+            if (!last_good) throw;
+            write_checkpoint(options.failure_file, *last_good, signature);
+            throw numerical_failure(std::string(e.what()) + "; the last good state (step " + std::to_string(last_good->step) +
+                                    ", t = " + detail::to_text(last_good->time) + " s) is in '" +
+                                    options.failure_file.string() + "'");
         }
-        detail::check_finite(state.particles, state.step, state.time);
         if constexpr (requires { solver.last_solve(); }) {
             summary.has_ppe = true;
             summary.ppe_iterations += solver.last_solve().iterations;

@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -174,4 +175,39 @@ TEST_CASE("bad checkpoints are refused with a clear error", "[io][checkpoint]") 
         shoal::WCSPH<2, float>::state_type sf;
         CHECK_THROWS_WITH(shoal::read_checkpoint(good, sf, signature), Contains("scalar type double"));
     }
+}
+
+TEST_CASE("a numerical failure stops the run and leaves the last good state as a checkpoint", "[io][checkpoint]") {
+    using Solver = shoal::WCSPH<2, double>;
+    Solver::Options o;
+    o.sph.dx = 0.1;
+    o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
+    auto state = dam_break<Solver>(o);
+    // Closed around the tank and its walls: a particle thrown out is a numerical failure.
+    Solver solver(o, shoal::Domain<2, double>{.lo = {-0.5, -0.5}, .hi = {4.5, 3.5},
+                                              .boundary = {shoal::Boundary::closed, shoal::Boundary::closed}});
+    const fs::path file = scratch("last_good.ckp");
+    fs::remove(file);
+    shoal::RunOptions r;
+    r.t_end = 10;
+    r.progress_every_s = 0;
+    r.time_step = shoal::FixedTimeStep{.dt = 0.05, .force = true};  // 30 times the acoustic limit
+    r.failure_file = file;
+    std::string message;
+    try {
+        shoal::run(solver, state, r, [](const auto&) {});
+    } catch (const shoal::numerical_failure& e) {
+        message = e.what();
+    }
+    std::printf("forced dt 0.05 s: %s\n", message.c_str());
+    REQUIRE(!message.empty());
+    CHECK_THAT(message, Contains("particle") && Contains("last good state") && Contains(file.string()));
+    Solver::state_type good;
+    shoal::read_checkpoint(file, good, shoal::checkpoint_signature<Solver>());
+    CHECK(good.time < state.time + 1e-12);  // the state before the failing step
+    CHECK((good.step == state.step || good.step + 1 == state.step));
+    bool finite = true;
+    for (std::size_t i = 0; i < good.particles.size(); ++i)
+        finite = finite && good.particles[shoal::field::position][i].allFinite() && good.particles[shoal::field::velocity][i].allFinite();
+    CHECK(finite);
 }

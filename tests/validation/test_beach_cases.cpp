@@ -41,13 +41,14 @@ struct FlumeRun {
     double sand_mass_0 = 0, sand_mass = 0, worst_water_density_error = 0;
 };
 
-FlumeRun run_flume(double tau_b, bool seawall, double amplitude, double t_end) {
+FlumeRun run_flume(double tau_b, bool seawall, double amplitude, double t_end, double cross_factor = 1000) {
     Solver::Options o;
     o.sph.dx = dx;
     o.max_velocity = 2.5;
     o.alpha = 0.1;
     shoal::BeachMaterials materials;
     materials.tau_b = tau_b;
+    materials.cross_factor = cross_factor;
     shoal::BeachFlume<Solver> flume(test_flume(seawall), materials, shoal::SineVelocity<2, double>{amplitude, period}, o);
     FlumeRun r;
     r.initial = flume.initial_profile();
@@ -125,7 +126,17 @@ TEST_CASE("beach: a still flume's beach does not move (RMS profile change < dx/4
     CHECK(r.change.rms_change < dx / 4);
 }
 
-TEST_CASE("beach: tau_B = 750 Pa changes the profile less than 250 Pa; gauges see the wave-maker period",
+// The diagnosis of the failure above, kept as a check: with a zero-shear viscosity 100 times the
+// paper's the same still beach holds, so the flume, walls and solver keep sand at rest and the
+// creep is the law's.
+TEST_CASE("beach: with mu_0 = 1e5 mu_B the still beach holds (RMS profile change < dx/4 over 2 s)", "[validation][beach]") {
+    const auto r = run_flume(250, false, 0.0, 2.0, 1e5);
+    print("still flume, Cross mu_0 = 1e5 mu_B, 2 s", r);
+    check_conservation(r);
+    CHECK(r.change.rms_change < dx / 4);
+}
+
+TEST_CASE("beach: tau_B = 750 Pa changes the profile less than 250 Pa and the gauges see the wave-maker period",
           "[validation][beach]") {
     const double t_end = 8.0;
     const auto rippled = run_flume(250, false, 0.5, t_end);
