@@ -2,7 +2,7 @@
 
 #include "shoal/core/domain.hpp"
 
-TEST_CASE("periodic displacement is the minimum image and wrap maps into [lo, hi)", "[core]") {
+TEST_CASE("periodic displacement is the minimum image and wrap maps into lo <= x < hi", "[core]") {
     using V = shoal::Vec<double, 2>;
     shoal::Domain<2> d{V(0, -1), V(2, 1), {shoal::Boundary::periodic, shoal::Boundary::closed}};
     REQUIRE_NOTHROW(d.validate());
