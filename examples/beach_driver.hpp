@@ -111,10 +111,9 @@ int simulate(const char* program, const Options& opt) {
                                               "sand_particles,sand_mass_change,water_mean_density_error",
                                               t_restart);
     auto series = shoal::PvdSeries::open(out / "particles.pvd", t_restart);
-    double next_vtu = t_restart ? (std::floor(*t_restart / opt.vtu_every + 1e-9) + 1) * opt.vtu_every : 0.0;
+    double next_vtu = t_restart ? shoal::detail::next_multiple(*t_restart, opt.vtu_every) : 0.0;
     bool skip_first = t_restart.has_value();  // the resumed state's rows are already in the files
     const shoal::StopOnSignals stop_on_signals;  // SIGINT/SIGTERM: final checkpoint, exit 130/143
-    const double rho_w = opt.materials.water_density;
     const auto summary = shoal::run(flume.solver(), flume.state(), run, [&](const auto& s) {
         if (std::exchange(skip_first, false)) return;
         for (double x : gauges) gauge_csv.row(s.time, x, flume.surface_elevation(x));
@@ -122,17 +121,9 @@ int simulate(const char* program, const Options& opt) {
         for (std::size_t k = 0; k < profile.size(); ++k) profile_csv.row(s.time, profile.x(k), profile.y[k]);
         const auto change = shoal::compare_profiles(flume.initial_profile(), profile);
         const auto sand = flume.phase_totals(1);
-        // Water volume: mean density error of the water particles (1 % bound in the issue).
-        double rho_sum = 0;
-        std::size_t n_water = 0;
-        for (std::size_t i = 0; i < s.particles.size(); ++i)
-            if (s.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid && s.particles[shoal::field::phase][i] == 0) {
-                rho_sum += s.particles[shoal::field::density][i];
-                ++n_water;
-            }
         metrics_csv.row(s.time, change.eroded_area, change.deposited_area, change.max_erosion_depth,
                         profile.crossing(opt.geometry.depth), change.rms_change, sand.count, sand.mass - sand0.mass,
-                        n_water ? rho_sum / static_cast<double>(n_water) / rho_w - 1 : 0.0);
+                        flume.water_density_error());
         if (s.time >= next_vtu - 1e-9 || s.time >= opt.t_end - 1e-9) {
             const std::string name = "particles_" + std::to_string(series.size()) + ".vtu";
             shoal::write_vtu(out / name, s.particles);

@@ -109,7 +109,7 @@ int simulate(const Options& opt) {
     if (!probes.empty()) wall_pressure.emplace(shoal::CsvWriter::open(std::filesystem::path(opt.out) / "wall_pressure.csv", "t,y,p", t_restart));
     const Kernel<2, double> kernel{};
     auto series = shoal::PvdSeries::open(std::filesystem::path(opt.out) / "particles.pvd", t_restart);
-    double next_vtu = t_restart ? (std::floor(*t_restart / opt.vtu_every + 1e-9) + 1) * opt.vtu_every : 0.0;
+    double next_vtu = t_restart ? shoal::detail::next_multiple(*t_restart, opt.vtu_every) : 0.0;
     bool skip_first = t_restart.has_value();     // the resumed state's rows are already in the files
     const shoal::StopOnSignals stop_on_signals;  // SIGINT/SIGTERM: final checkpoint, exit 130/143
     const auto summary = shoal::run(solver, state, run, [&](const auto& s) {

@@ -61,14 +61,7 @@ FlumeRun run_flume(double tau_b, bool seawall, double amplitude, double t_end, d
         r.t.push_back(s.time);
         r.eta_1.push_back(flume.surface_elevation(gauge_1));
         r.eta_2.push_back(flume.surface_elevation(gauge_2));
-        double sum = 0;
-        std::size_t n = 0;
-        for (std::size_t i = 0; i < s.particles.size(); ++i)
-            if (s.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid && s.particles[shoal::field::phase][i] == 0) {
-                sum += s.particles[shoal::field::density][i];
-                ++n;
-            }
-        r.worst_water_density_error = std::max(r.worst_water_density_error, std::abs(sum / static_cast<double>(n) / 1000.0 - 1));
+        r.worst_water_density_error = std::max(r.worst_water_density_error, std::abs(flume.water_density_error()));
     });
     r.last = flume.profile();
     r.change = shoal::compare_profiles(r.initial, r.last);

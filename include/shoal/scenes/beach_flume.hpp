@@ -129,6 +129,20 @@ public:
         return t;
     }
 
+    /// \brief Water volume error as the mean density of the water particles over its reference,
+    /// mean(rho) / rho_w - 1 (0 with no water).
+    [[nodiscard]] double water_density_error() const {
+        const auto& p = state_.particles;
+        double sum = 0;
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (p[field::kind][i] == ParticleKind::fluid && p[field::phase][i] == 0) {
+                sum += static_cast<double>(p[field::density][i]);
+                ++n;
+            }
+        return n ? sum / static_cast<double>(n) / materials_.water_density - 1 : 0.0;
+    }
+
 private:
     // The rigid base under each column: the bed line at its centre less the sand area the
     // starting lattice put in it (the floor or rigid slope as the lattice resolved it).
