@@ -13,9 +13,27 @@ else()
   message(WARNING "nanoflann.hpp not found (Debian package libnanoflann-dev): the peer benchmark is left out")
 endif()
 
+add_executable(bench_step bench_step.cpp)
+target_link_libraries(bench_step PRIVATE shoal::shoal shoal_warnings benchmark::benchmark)
+
+# The speed-versus-accuracy study (docs/accuracy_vs_cost.md); its reduced grid runs as a test.
+add_executable(accuracy_vs_cost accuracy_vs_cost.cpp)
+target_link_libraries(accuracy_vs_cost PRIVATE shoal::shoal shoal_warnings)
+target_compile_definitions(accuracy_vs_cost PRIVATE
+  SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation"
+  SHOAL_PLOT_ACCURACY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy_vs_cost.py")
+if(SHOAL_BUILD_TESTS)
+  find_program(SHOAL_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME bench_accuracy_vs_cost_reduced
+    COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_accuracy_vs_cost.py
+            $<TARGET_FILE:accuracy_vs_cost> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_vs_cost_reduced)
+  set_tests_properties(bench_accuracy_vs_cost_reduced PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
+
 add_executable(viscous_step_trade viscous_step_trade.cpp)
 target_link_libraries(viscous_step_trade PRIVATE shoal::shoal shoal_warnings)
 
 # Benchmarks are built with the tests but never run as timed tests; run them by hand:
-#   build/bench/bench_kernels   build/bench/bench_neighbours   build/bench/viscous_step_trade
-add_custom_target(bench DEPENDS bench_kernels bench_neighbours viscous_step_trade)
+#   build/bench/bench_kernels   build/bench/bench_neighbours   build/bench/bench_step   build/bench/viscous_step_trade
+#   build/bench/accuracy_vs_cost --out docs/accuracy   (about an hour; docs/accuracy_vs_cost.md)
+add_custom_target(bench DEPENDS bench_kernels bench_neighbours bench_step accuracy_vs_cost viscous_step_trade)

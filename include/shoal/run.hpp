@@ -50,6 +50,7 @@ struct RunSummary {
     std::size_t particles = 0, steps = 0;
     double sim_time = 0, wall_s = 0;
     double ppe_iterations = 0;  ///< total over the run (ISPH)
+    double ppe_seconds = 0;     ///< wall time in the pressure step (assembly + solve), total (ISPH)
     bool has_ppe = false;
 
     [[nodiscard]] double particle_steps_per_s() const {
@@ -59,7 +60,9 @@ struct RunSummary {
         std::ostringstream os;
         os << "summary: particles=" << particles << " steps=" << steps << " sim_time=" << sim_time << " wall_s=" << wall_s
            << " particle_steps_per_s=" << particle_steps_per_s();
-        if (has_ppe) os << " ppe_iterations_mean=" << (steps ? ppe_iterations / static_cast<double>(steps) : 0.0);
+        if (has_ppe)
+            os << " ppe_iterations_mean=" << (steps ? ppe_iterations / static_cast<double>(steps) : 0.0)
+               << " ppe_share=" << (wall_s > 0 ? ppe_seconds / wall_s : 0.0);
         return os.str();
     }
 };
@@ -150,6 +153,7 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
         if constexpr (requires { solver.last_solve(); }) {
             summary.has_ppe = true;
             summary.ppe_iterations += solver.last_solve().iterations;
+            summary.ppe_seconds += solver.last_solve().seconds;
         }
         if (state.time >= target - eps && state.time < options.t_end - eps) {
             on_output(static_cast<const typename Solver::state_type&>(state));

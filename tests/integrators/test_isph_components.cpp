@@ -103,6 +103,12 @@ TEST_CASE("a fixed dt above the stability limits is refused unless forced", "[is
     CHECK(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big, .force = true}, limits) == too_big);
     CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{}, limits) == limits.smallest());
     CHECK_THROWS_AS(shoal::choose_time_step(shoal::FixedTimeStep{.dt = -1}, limits), shoal::invalid_argument);
+    // A collapsing adaptive step (below min_dt) is a numerical failure that names the binding limit.
+    CHECK_THROWS_AS(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 2 * limits.smallest()}, limits), shoal::numerical_failure);
+    CHECK_THROWS_WITH(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 2 * limits.smallest()}, limits),
+                      Contains("collapsed") && Contains("body-force"));
+    CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 0.5 * limits.smallest()}, limits) == limits.smallest());
+    CHECK_THROWS_AS(shoal::choose_time_step(shoal::AdaptiveTimeStep{.max_dt = 1, .min_dt = 2}, limits), shoal::invalid_argument);
 }
 
 namespace {

@@ -22,25 +22,7 @@
 
 namespace {
 
-struct Point {
-    double T, Z;
-};
-
-std::vector<Point> read_front_table(const std::string& file) {
-    std::ifstream in(file);
-    REQUIRE(in.good());
-    std::vector<Point> rows;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || !(std::isdigit(static_cast<unsigned char>(line[0])))) continue;  // comments, header
-        std::replace(line.begin(), line.end(), ',', ' ');
-        std::istringstream row(line);
-        Point p{};
-        row >> p.T >> p.Z;
-        rows.push_back(p);
-    }
-    return rows;
-}
+using Point = shoal::FrontPoint;
 
 struct DamBreakRun {
     std::vector<Point> front;  // simulated (T, Z)
@@ -50,21 +32,10 @@ struct DamBreakRun {
     double max_error_ko = 0;  // the same against Koshizuka & Oka's experiment
 };
 
-// Front error against one experimental table, T <= 3, printed row by row.
+// Front error against one experimental table, T <= 3.
 double front_error(const std::vector<Point>& front, const char* table, const char* label) {
-    double worst = 0;
-    std::printf("%s: front Z against %s (T <= 3)\n", label, table);
-    for (const Point& e : read_front_table(std::string(SHOAL_VALIDATION_DATA_DIR "/") + table)) {
-        if (e.T > 3.0 || e.T <= 0.0) continue;
-        auto hi = std::lower_bound(front.begin(), front.end(), e.T, [](const Point& p, double T) { return p.T < T; });
-        if (hi == front.begin() || hi == front.end()) continue;
-        const auto lo = hi - 1;
-        const double Z = lo->Z + (hi->Z - lo->Z) * (e.T - lo->T) / (hi->T - lo->T);
-        const double err = (Z - e.Z) / e.Z;
-        worst = std::max(worst, std::abs(err));
-        std::printf("  T = %.2f  Z_exp = %.2f  Z_sim = %.3f  error %+.1f %%\n", e.T, e.Z, Z, 100 * err);
-    }
-    std::printf("  max |error| = %.1f %%\n", 100 * worst);
+    const double worst = shoal::max_front_error(front, shoal::read_front_table(std::string(SHOAL_VALIDATION_DATA_DIR "/") + table));
+    std::printf("%s: front Z against %s (T <= 3): max |error| = %.1f %%\n", label, table, 100 * worst);
     return worst;
 }
 

@@ -20,15 +20,7 @@ namespace {
 
 constexpr double L = 1e-3, F = 2e-4, nu = 1e-6, rho0 = 1000;
 
-double analytic(double y, double t) {
-    double u = F * y * (L - y) / (2 * nu);
-    for (int n = 0; n < 200; ++n) {
-        const double k = 2 * n + 1;
-        u -= 4 * F * L * L / (nu * std::pow(std::numbers::pi, 3) * k * k * k) * std::sin(k * std::numbers::pi * y / L) *
-             std::exp(-k * k * std::numbers::pi * std::numbers::pi * nu * t / (L * L));
-    }
-    return u;
-}
+double analytic(double y, double t) { return shoal::poiseuille_velocity(y, t, L, F, nu); }
 
 // Relative L2 error of the x-velocity of the fluid particles at the given times.
 template <class Solver>

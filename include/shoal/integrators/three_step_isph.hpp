@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -75,6 +76,12 @@ template <int Dim, class Scalar = double, template <int, class> class KernelT = 
           class Source = DensityInvariantSource, class FreeSurface = DensityRatioSurface,
           class Shifting = NoShifting, class Laplacian = MorrisLaplacian>
 class ThreeStepISPH {
+    // Measured on the dam break (dx = 0.05 m): Jacobi sweeps on the consistent operator's rows,
+    // which are not diagonally dominant, diverge in the first step (dt collapses to 1e-7 s and
+    // below); with the Morris Laplacian the same sweeps run the dam break through.
+    static_assert(PressureSolver::is_iterative_krylov || !Laplacian::consistent,
+                  "shoal: an explicit (relaxation) pressure solver needs MorrisLaplacian: it diverges on ConsistentLaplacian's rows");
+
 public:
     using kernel_type = KernelT<Dim, Scalar>;
     using search_type = SearchT<Dim, Scalar>;
@@ -191,7 +198,9 @@ public:
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        const auto pressure_start = std::chrono::steady_clock::now();
         solve_pressure(p, S_dt);
+        last_solve_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressure_start).count();
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid_[i]) return;
             vec_type grad = vec_type::Zero();

@@ -43,11 +43,15 @@ struct FixedTimeStep {
     void validate() const { require_positive("dt", dt); }
 };
 
-/// \brief dt = the smallest limit (the limits already carry their safety factors), capped by max_dt.
+/// \brief dt = the smallest limit (the limits already carry their safety factors), capped by
+/// max_dt. A dt below min_dt (0: no floor) is a collapsing step, the mark of a run that is
+/// blowing up without producing a NaN yet: it stops the run with `numerical_failure`.
 struct AdaptiveTimeStep {
     double max_dt = std::numeric_limits<double>::infinity();
+    double min_dt = 0;
     void validate() const {
         if (!(max_dt > 0)) throw_invalid("max_dt", max_dt, "> 0");
+        if (!(min_dt >= 0 && min_dt < max_dt)) throw_invalid("min_dt", min_dt, "[0, max_dt)");
     }
 };
 
@@ -67,6 +71,9 @@ inline double choose_time_step(const TimeStepControl& control, const TimeStepLim
     const auto& adaptive = std::get<AdaptiveTimeStep>(control);
     const double dt = std::min(limits.smallest(), adaptive.max_dt);
     if (!(std::isfinite(dt) && dt > 0)) throw_invalid("adaptive dt", dt, "finite and > 0 (set max_dt)");
+    if (dt < adaptive.min_dt)
+        throw numerical_failure("shoal: the adaptive time step collapsed: dt = " + detail::to_text(dt) + " s < min_dt = " +
+                                detail::to_text(adaptive.min_dt) + " s (the " + limits.binding() + " limit binds)");
     return dt;
 }
 

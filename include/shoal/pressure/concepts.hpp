@@ -20,6 +20,8 @@ struct SolveReport {
     double residual = 0.0;    ///< final |b - A p| / |b| (0 when b = 0)
     bool converged = true;    ///< residual below the solver's tolerance (always true for fixed sweeps)
     std::size_t unknowns = 0;
+    bool refactorised = false;  ///< IncompleteLUT: the cheap factor failed and the near-exact one was used
+    double seconds = 0.0;     ///< wall time of the pressure step (assembly + solve), set by the ISPH solver
 };
 
 }  // namespace shoal

@@ -10,6 +10,13 @@
 /// iterations and runs the dam break to wall impact, at the price of a serial factorisation
 /// every step. The ISPH solver therefore defaults to IncompleteLUT; this template's own
 /// default stays the diagonal one.
+///
+/// ILUT's thresholds: Eigen's defaults (drop 1e-12, fill 10) make it an almost exact LU that
+/// takes 98 % of an ISPH step. Dropping below 1e-4 of the row norm with fill factor 5 costs
+/// 4x less on the dam break (ConsistentISPH, dx = 0.02 m, 2 threads: 0.18 instead of 0.71 s per
+/// step, 6 instead of 2 iterations, pressures equal to 2e-6 relative); drop 1e-3 needs 50-60
+/// iterations and drop 1e-2 fails to converge. Should the cheap factor fail to converge, the
+/// solve is repeated once with Eigen's near-exact factor (`report.refactorised`).
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
@@ -66,10 +73,17 @@ struct EigenBiCGSTAB {
     static constexpr bool is_iterative_krylov = true;
     double tolerance = 1e-6;     ///< relative residual |b - A p| / |b|
     int max_iterations = 2000;
+    /// IncompleteLUT only (Saad 1994, Numer. Linear Algebra Appl. 1): entries below
+    /// drop_tolerance x the row's norm are dropped, and each factor row keeps at most
+    /// fill_factor x (the matrix's mean non-zeros per row) entries.
+    double drop_tolerance = 1e-4;
+    int fill_factor = 5;
 
     void validate() const {
         require_in_range("tolerance", tolerance, 1e-14, 0.5);
         if (max_iterations < 1) throw_invalid("max_iterations", max_iterations, "integer >= 1");
+        require_in_range("drop_tolerance", drop_tolerance, 0.0, 1.0);
+        if (fill_factor < 1) throw_invalid("fill_factor", fill_factor, "integer >= 1");
     }
 
     template <class S, class RowVisitor>
@@ -80,21 +94,48 @@ struct EigenBiCGSTAB {
         if (n == 0) return report;
         Eigen::SparseMatrix<S, Eigen::RowMajor, int> A;
         assemble_csr<S>(n, row, A);
-        Eigen::BiCGSTAB<Eigen::SparseMatrix<S, Eigen::RowMajor, int>, Precond<S>> solver;
+        const Eigen::Matrix<S, Eigen::Dynamic, 1> guess = x;
+        solve_assembled(A, b, x, drop_tolerance, fill_factor, report);
+        if constexpr (has_thresholds) {
+            if (!report.converged && (drop_tolerance > near_exact_drop || fill_factor < near_exact_fill)) {
+                const int cheap_iterations = report.iterations;
+                x = guess;
+                solve_assembled(A, b, x, near_exact_drop, near_exact_fill, report);
+                report.iterations += cheap_iterations;
+                report.refactorised = true;
+            }
+        }
+        return report;
+    }
+
+private:
+    template <class S>
+    using Solver = Eigen::BiCGSTAB<Eigen::SparseMatrix<S, Eigen::RowMajor, int>, Precond<S>>;
+    static constexpr bool has_thresholds = requires(Solver<double> s) { s.preconditioner().setDroptol(1.0); };
+    static constexpr double near_exact_drop = 1e-12;  // Eigen's own ILUT defaults
+    static constexpr int near_exact_fill = 10;
+
+    template <class S>
+    void solve_assembled(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, const Eigen::Matrix<S, Eigen::Dynamic, 1>& b,
+                         Eigen::Matrix<S, Eigen::Dynamic, 1>& x, double drop, int fill, SolveReport& report) const {
+        Solver<S> solver;
         solver.setTolerance(static_cast<S>(tolerance));
         solver.setMaxIterations(max_iterations);
+        if constexpr (has_thresholds) {
+            solver.preconditioner().setDroptol(static_cast<S>(drop));
+            solver.preconditioner().setFillfactor(fill);
+        }
         solver.compute(A);
         if (solver.info() != Eigen::Success) {
             report.converged = false;
             report.residual = 1.0;
-            return report;
+            return;
         }
         x = solver.solveWithGuess(b, x);
         report.iterations = static_cast<int>(solver.iterations());
         const S bnorm = b.norm();
         report.residual = bnorm > S(0) ? static_cast<double>((b - A * x).norm() / bnorm) : 0.0;
         report.converged = solver.info() == Eigen::Success && report.residual <= 10 * tolerance && x.allFinite();
-        return report;
     }
 };
 

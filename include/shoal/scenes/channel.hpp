@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstddef>
 #include <vector>
 
@@ -64,6 +65,19 @@ void configure_channel(Options& o, double dx, double rho0, double body_force, do
         o.alpha = 0;
         o.delta = 0;
     }
+}
+
+/// \brief Start-up Poiseuille flow between plates y = 0 and y = L, from rest, driven by the body
+/// force F (m/s^2), kinematic viscosity nu (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, eq. 21):
+/// u(y, t) = F y (L - y) / (2 nu) - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2).
+inline double poiseuille_velocity(double y, double t, double L, double F, double nu, int terms = 200) {
+    double u = F * y * (L - y) / (2 * nu);
+    const double pi = std::numbers::pi;
+    for (int n = 0; n < terms; ++n) {
+        const double k = 2 * n + 1;
+        u -= 4 * F * L * L / (nu * pi * pi * pi * k * k * k) * std::sin(k * pi * y / L) * std::exp(-k * k * pi * pi * nu * t / (L * L));
+    }
+    return u;
 }
 
 /// \brief One point of the profile: mean x-velocity of the fluid particles in a band of

@@ -4,7 +4,15 @@
 /// width a and height 2a at the upstream wall of a tank, and its surge-front measurements.
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
@@ -64,6 +72,50 @@ DamBreakFront measure_dam_break(const P& particles, double dx) {
         if (x[i][0] < 2 * dx) f.column_height = std::max(f.column_height, static_cast<double>(x[i][1]) + 0.5 * dx);
     }
     return f;
+}
+
+/// \brief One point of a dimensionless surge-front history: T = t sqrt(2g/a), Z = x_front / a
+/// (the scaling of Martin & Moyce 1952, Table 2, for a column a x 2a).
+struct FrontPoint {
+    double T = 0, Z = 0;
+};
+
+/// \brief Reads a front table "T,Z" (lines that do not start with a digit are comments or the
+/// header), as in ../shared/data/validation/dambreak_martin_moyce_1952_front.csv.
+/// \throws io_error when the file cannot be read or holds no rows.
+inline std::vector<FrontPoint> read_front_table(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) throw io_error("shoal: cannot read the front table '" + file.string() + "'");
+    std::vector<FrontPoint> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream row(line);
+        FrontPoint p;
+        if (!(row >> p.T >> p.Z)) throw io_error("shoal: malformed row '" + line + "' in '" + file.string() + "'");
+        rows.push_back(p);
+    }
+    if (rows.empty()) throw io_error("shoal: no rows in the front table '" + file.string() + "'");
+    return rows;
+}
+
+/// \brief Largest relative front error max |Z_sim(T) - Z_exp| / Z_exp over the experimental
+/// points with 0 < T <= T_max that the simulated history (increasing T) spans; Z_sim is
+/// interpolated linearly. Returns infinity when the history spans none of them.
+inline double max_front_error(const std::vector<FrontPoint>& simulated, const std::vector<FrontPoint>& experiment, double T_max = 3.0) {
+    double worst = 0;
+    bool any = false;
+    for (const FrontPoint& e : experiment) {
+        if (e.T > T_max || e.T <= 0.0) continue;
+        const auto hi = std::lower_bound(simulated.begin(), simulated.end(), e.T, [](const FrontPoint& p, double T) { return p.T < T; });
+        if (hi == simulated.begin() || hi == simulated.end()) continue;
+        const auto lo = hi - 1;
+        const double Z = lo->Z + (hi->Z - lo->Z) * (e.T - lo->T) / (hi->T - lo->T);
+        worst = std::max(worst, std::abs(Z - e.Z) / e.Z);
+        any = true;
+    }
+    return any ? worst : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace shoal

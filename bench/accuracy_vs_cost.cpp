@@ -1,0 +1,319 @@
+// accuracy_vs_cost: the speed-versus-accuracy study. Runs two problems with a reference answer
+// over a grid of solver choices and records, per run, the wall time, the error and whether the
+// run finished:
+//   dam_break   Martin & Moyce's column (a = 1 m, a x 2a, tank 4a x 3a) to T = t sqrt(2g/a) = 3;
+//               error = max |Z_sim - Z_exp| / Z_exp of the surge front against their Table 2.
+//   poiseuille  start-up flow between plates 1 mm apart (F = 2e-4 m/s^2, nu = 1e-6 m^2/s) to
+//               t = 0.2 s; error = relative L2 error of u against the series solution.
+// Choices: solver (wcsph, isph = ConsistentISPH, isph-paper = the paper's composition), kernel,
+// h/dx, resolution (a/dx or particles across), PPE tolerance, implicit (BiCGSTAB) or explicit
+// (Jacobi relaxation) pressure, fixed dt (the paper's 2e-5 s) or adaptive, float or double.
+// The grid varies one choice at a time around each solver's default, plus a resolution sweep
+// of every solver (docs/accuracy_vs_cost.md lists it).
+//
+//   build/bench/accuracy_vs_cost [--grid full|reduced] [--out DIR] [--threads N]
+//
+// Writes DIR/accuracy_vs_cost.csv (one row per run, written as each finishes), then draws
+// DIR/accuracy_vs_cost.png (error against wall time, Pareto front) and DIR/accuracy_vs_cost.md
+// (recommended configurations) with bench/plot_accuracy_vs_cost.py.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shoal/core/parallel.hpp"
+#include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/io/cli.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
+#include "shoal/kernels/wendland.hpp"
+#include "shoal/pressure/jacobi_relaxation.hpp"
+#include "shoal/run.hpp"
+#include "shoal/scenes/channel.hpp"
+#include "shoal/scenes/dam_break.hpp"
+
+namespace {
+
+struct Config {
+    std::string problem, solver, kernel;
+    double h_over_dx = 1.3;
+    int resolution = 20;         // dam_break: a/dx; poiseuille: particles across the channel
+    double ppe_tolerance = 1e-6;  // ISPH with the implicit pressure
+    std::string pressure = "implicit";
+    std::optional<double> dt{};   // fixed; absent: adaptive
+    std::string scalar = "double";
+};
+
+struct Outcome {
+    bool finished = false;
+    std::string failure;
+    double error = 0, wall_s = 0, ppe_iterations_mean = 0;
+    std::size_t steps = 0, particles = 0;
+};
+
+// ---- the two problems ------------------------------------------------------------------------
+
+constexpr double g = 9.81, a = 1.0;
+constexpr double L = 1e-3, F = 2e-4, nu = 1e-6, rho_water = 1000, t_poiseuille = 0.2;
+
+template <class Solver>
+void set_common(typename Solver::Options& o, const Config& c) {
+    using S = decltype(o.sph.dx);
+    o.sph.h_over_dx = static_cast<S>(c.h_over_dx);
+    if constexpr (requires { o.pressure.tolerance; }) o.pressure.tolerance = c.ppe_tolerance;
+}
+
+shoal::RunOptions run_options(const Config& c, double t_end) {
+    shoal::RunOptions ro;
+    ro.t_end = t_end;
+    ro.progress_every_s = 0;
+    // A run whose adaptive step falls below 2e-5 of the simulated time (50,000 steps to go; the
+    // finest WCSPH dam break takes about 9,000) is blowing up: stopped, counted as not finished.
+    if (c.dt)
+        ro.time_step = shoal::FixedTimeStep{.dt = *c.dt};
+    else
+        ro.time_step = shoal::AdaptiveTimeStep{.min_dt = 2e-5 * t_end};
+    return ro;
+}
+
+void record(Outcome& out, const shoal::RunSummary& summary) {
+    out.wall_s = summary.wall_s;
+    out.steps = summary.steps;
+    out.particles = summary.particles;
+    out.ppe_iterations_mean = summary.steps ? summary.ppe_iterations / static_cast<double>(summary.steps) : 0.0;
+}
+
+template <class Solver>
+Outcome dam_break(const Config& c, const std::vector<shoal::FrontPoint>& experiment) {
+    const double dx = a / c.resolution;
+    typename Solver::Options o;
+    o.sph.dx = static_cast<decltype(o.sph.dx)>(dx);
+    set_common<Solver>(o, c);
+    if constexpr (requires { o.max_velocity; }) {
+        o.max_velocity = 2 * std::sqrt(g * 2 * a);  // shallow-water front speed
+        o.alpha = 0.1;
+    }
+    typename Solver::state_type state;
+    const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
+    shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0,
+                           shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
+    Solver solver(o);
+    if constexpr (requires { solver.set_hydrostatic(state, 1.0f); }) solver.set_hydrostatic(state, static_cast<decltype(o.sph.dx)>(2 * a));
+    auto ro = run_options(c, 3.0 / std::sqrt(2 * g / a));
+    ro.output_every = ro.t_end / 60;
+    std::vector<shoal::FrontPoint> front;
+    const auto summary = shoal::run(solver, state, ro, [&](const auto& s) {
+        front.push_back({s.time * std::sqrt(2 * g / a), shoal::measure_dam_break(s.particles, dx).front_x / a});
+    });
+    Outcome out;
+    record(out, summary);
+    out.error = shoal::max_front_error(front, experiment);
+    out.finished = true;
+    return out;
+}
+
+template <class Solver>
+Outcome poiseuille(const Config& c) {
+    const double dx = L / c.resolution;
+    typename Solver::Options o;
+    shoal::configure_channel(o, dx, rho_water, F, /*max_velocity=*/F * L * L / (8 * nu));
+    set_common<Solver>(o, c);
+    o.rheology.mu = nu * rho_water;
+    typename Solver::state_type state;
+    const auto domain = shoal::build_channel(state.particles, shoal::ChannelGeometry{.width = L}, dx, rho_water,
+                                             shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
+    Solver solver(o, domain);
+    const auto summary = shoal::run(solver, state, run_options(c, t_poiseuille), [](const auto&) {});
+    double num = 0, den = 0;
+    const auto& p = state.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
+        const double exact = shoal::poiseuille_velocity(p[shoal::field::position][i][1], state.time, L, F, nu);
+        num += std::pow(static_cast<double>(p[shoal::field::velocity][i][0]) - exact, 2);
+        den += exact * exact;
+    }
+    Outcome out;
+    record(out, summary);
+    out.error = std::sqrt(num / den);
+    out.finished = std::isfinite(out.error);
+    if (!out.finished) out.failure = "non-finite velocity";
+    return out;
+}
+
+// ---- solver compositions ---------------------------------------------------------------------
+
+// Explicit pressure: Jacobi relaxation (20 sweeps, warm-started). For isph it replaces the
+// consistent Laplacian by Morris's (Jacobi sweeps diverge on the consistent rows; the solver
+// refuses that composition at compile time); isph-paper keeps its own composition.
+template <int D, class S, template <int, class> class K>
+using ExplicitISPH = shoal::ThreeStepISPH<D, S, K, shoal::CellList, shoal::Newtonian, shoal::JacobiRelaxation, shoal::MorrisViscosity,
+                                          shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting, shoal::MorrisLaplacian>;
+template <int D, class S, template <int, class> class K>
+using ExplicitPaperISPH = shoal::ThreeStepISPH<D, S, K, shoal::CellList, shoal::Newtonian, shoal::JacobiRelaxation>;
+
+const char* default_kernel(const std::string& solver) { return solver == "isph" ? "quintic" : "cubic"; }
+
+// Calls f.template operator()<Solver>() for the configuration's composition. Only the default
+// kernel is compiled for float and for the explicit pressure (each composition is a template
+// instantiation; the grid never asks for the others).
+template <class F>
+Outcome with_solver(const Config& c, F&& f) {
+    auto by_solver = [&]<class S, template <int, class> class K>() -> Outcome {
+        if (c.solver == "wcsph") return f.template operator()<shoal::WCSPH<2, S, K>>();
+        if (c.solver == "isph-paper") return f.template operator()<shoal::ThreeStepISPH<2, S, K>>();
+        return f.template operator()<shoal::ConsistentISPH<2, S, K>>();
+    };
+    const bool default_kernel_only = c.scalar == "float" || c.pressure == "explicit";
+    if (default_kernel_only && c.kernel != default_kernel(c.solver))
+        throw shoal::invalid_argument("accuracy_vs_cost: float and explicit-pressure runs use the solver's default kernel");
+    if (c.pressure == "explicit") {
+        if (c.solver == "wcsph" || c.scalar != "double") throw shoal::invalid_argument("accuracy_vs_cost: explicit pressure is built for ISPH, double");
+        if (c.solver == "isph-paper") return f.template operator()<ExplicitPaperISPH<2, double, shoal::CubicSpline>>();
+        return f.template operator()<ExplicitISPH<2, double, shoal::QuinticSpline>>();
+    }
+    if (c.scalar == "float") {
+        if (c.solver == "isph") return f.template operator()<shoal::ConsistentISPH<2, float, shoal::QuinticSpline>>();
+        return by_solver.template operator()<float, shoal::CubicSpline>();
+    }
+    if (c.kernel == "cubic") return by_solver.template operator()<double, shoal::CubicSpline>();
+    if (c.kernel == "wendland-c2") return by_solver.template operator()<double, shoal::WendlandC2>();
+    if (c.kernel == "wendland-c4") return by_solver.template operator()<double, shoal::WendlandC4>();
+    return by_solver.template operator()<double, shoal::QuinticSpline>();
+}
+
+Outcome run_config(const Config& c, const std::vector<shoal::FrontPoint>& experiment) {
+    try {
+        return with_solver(c, [&]<class Solver>() {
+            return c.problem == "dam_break" ? dam_break<Solver>(c, experiment) : poiseuille<Solver>(c);
+        });
+    } catch (const shoal::error& e) {  // numerical failure, particle lost, refused input: the run did not finish
+        Outcome out;
+        out.failure = e.what();
+        return out;
+    }
+}
+
+// ---- the grid --------------------------------------------------------------------------------
+
+// One choice at a time around each solver's default (at the middle resolution), and each
+// solver over three resolutions. `reduced`: the coarsest resolution and a few choices (CI).
+std::vector<Config> grid(bool reduced) {
+    std::vector<Config> out;
+    for (const std::string problem : {"dam_break", "poiseuille"}) {
+        const std::vector<int> resolutions = reduced ? std::vector<int>{10} : std::vector<int>{10, 20, 40};
+        const int middle = reduced ? 10 : 20, coarse = 10;
+        for (const std::string solver : {"wcsph", "isph", "isph-paper"}) {
+            if (reduced && solver == "isph-paper") continue;
+            const Config base{.problem = problem, .solver = solver, .kernel = default_kernel(solver), .resolution = middle};
+            for (int r : resolutions) {
+                Config c = base;
+                c.resolution = r;
+                out.push_back(c);
+            }
+            for (const std::string kernel : {"cubic", "wendland-c2", "wendland-c4", "quintic"}) {
+                if (kernel == base.kernel || (reduced && kernel != "wendland-c2")) continue;
+                Config c = base;
+                c.kernel = kernel;
+                out.push_back(c);
+            }
+            for (double h : {1.2, 1.6, 2.0}) {
+                if (reduced && h != 1.6) continue;
+                Config c = base;
+                c.h_over_dx = h;
+                out.push_back(c);
+            }
+            {
+                Config c = base;
+                c.scalar = "float";
+                if (solver != "wcsph") c.ppe_tolerance = 1e-4;  // single precision stalls near 1e-5 (docs/accuracy_vs_cost.md)
+                out.push_back(c);
+            }
+            if (!reduced) {  // the paper's fixed dt, at the coarsest resolution (20,000-35,000 steps)
+                Config c = base;
+                c.resolution = coarse;
+                c.dt = 2e-5;
+                out.push_back(c);
+            }
+            if (solver == "wcsph") continue;
+            for (double tol : {1e-3, 1e-4, 1e-8}) {
+                if (reduced && tol != 1e-3) continue;
+                Config c = base;
+                c.ppe_tolerance = tol;
+                out.push_back(c);
+            }
+            if (!reduced || solver == "isph") {
+                Config c = base;
+                c.pressure = "explicit";
+                out.push_back(c);
+            }
+        }
+    }
+    return out;
+}
+
+std::string csv_text(std::string s) {  // failure messages: no commas or newlines in a CSV cell
+    for (char& ch : s)
+        if (ch == ',' || ch == '\n' || ch == '"') ch = ';';
+    return s;
+}
+
+// The configuration's columns of the CSV row, problem to scalar, each followed by a comma.
+std::string row_prefix(const Config& c) {
+    char text[256];
+    std::snprintf(text, sizeof text, "%s,%s,%s,%g,%d,%g,%s,%s,%s,", c.problem.c_str(), c.solver.c_str(), c.kernel.c_str(), c.h_over_dx,
+                  c.resolution, c.ppe_tolerance, c.pressure.c_str(), c.dt ? shoal::detail::to_text(*c.dt).c_str() : "adaptive",
+                  c.scalar.c_str());
+    return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string grid_name = "full", out_dir = "accuracy_vs_cost_out", data_dir = SHOAL_VALIDATION_DATA_DIR, filter;
+    int threads = 0;
+    shoal::CommandLine cli("accuracy_vs_cost", "Speed against accuracy: dam break and Poiseuille flow over a grid of solver choices.");
+    cli.choice("grid", grid_name, "full (about an hour on 2 cores) or reduced (CI, about a minute)", {"full", "reduced"})
+        .text("out", out_dir, "output folder")
+        .text("validation-data", data_dir, "folder with the Martin & Moyce table")
+        .text("filter", filter, "run only the configurations whose CSV row starts with this text, e.g. 'dam_break,isph,'")
+        .integer("threads", threads, "OpenMP threads (0: all)", 0, 1024);
+    return shoal::driver_main("accuracy_vs_cost", [&] {
+        if (!cli.parse(argc, argv)) return 0;
+        if (threads > 0) shoal::set_threads(threads);
+        const auto experiment = shoal::read_front_table(std::filesystem::path(data_dir) / "dambreak_martin_moyce_1952_front.csv");
+        std::vector<Config> configs;
+        for (const Config& c : grid(grid_name == "reduced"))
+            if (row_prefix(c).starts_with(filter)) configs.push_back(c);
+        if (configs.empty()) shoal::throw_invalid("option --filter", "'" + filter + "'", "the start of at least one configuration's CSV row");
+        std::filesystem::create_directories(out_dir);
+        const auto csv_path = std::filesystem::path(out_dir) / "accuracy_vs_cost.csv";
+        std::ofstream csv(csv_path);
+        csv << "problem,solver,kernel,h_over_dx,resolution,ppe_tolerance,pressure,dt,scalar,threads,finished,error,wall_s,steps,"
+               "particles,ppe_iterations_mean,failure\n";
+        std::size_t k = 0;
+        for (const Config& c : configs) {
+            const Outcome r = run_config(c, experiment);
+            char results[256];
+            std::snprintf(results, sizeof results, "%d,%d,%.6g,%.6g,%zu,%zu,%.4g,", shoal::max_threads(), r.finished ? 1 : 0, r.error,
+                          r.wall_s, r.steps, r.particles, r.ppe_iterations_mean);
+            const std::string line = row_prefix(c) + results;
+            csv << line << csv_text(r.failure) << '\n' << std::flush;
+            std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.c_str());
+        }
+        csv.close();
+        const std::string cmd = "/usr/bin/python3 \"" SHOAL_PLOT_ACCURACY_SCRIPT "\" \"" + csv_path.string() + "\" \"" +
+                                (std::filesystem::path(out_dir) / "accuracy_vs_cost.png").string() + "\" \"" +
+                                (std::filesystem::path(out_dir) / "accuracy_vs_cost.md").string() + "\"";
+        if (std::system(cmd.c_str()) != 0) {
+            std::fprintf(stderr, "accuracy_vs_cost: the plot script failed (needs python3-matplotlib)\n");
+            return 1;
+        }
+        return 0;
+    });
+}

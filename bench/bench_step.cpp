@@ -1,0 +1,165 @@
+// Step throughput of the solvers on the dam break: the 2D tank of the issue (column 1 m x 2 m
+// in a 4 m x 3 m tank, a/dx = 50, 100, 200, i.e. dx = 0.02, 0.01, 0.005 m: 5,000, 20,000 and
+// 80,000 fluid particles) and a 3D tank of about 1e5 fluid particles, on 1 and 2 threads,
+// double and float. Each benchmark iteration is one solver step at the adaptive dt, taken from
+// the collapsing column (a few steps are taken first, outside the timing, so that allocation
+// and the first step's set-up are not counted).
+//
+// Counters:  particle_steps_per_s        all particles (fluid + walls) x steps / wall second
+//            fluid_particle_steps_per_s  fluid particles only
+//            ppe_iterations, ppe_share   ISPH: Krylov iterations per step, share of the step's
+//                                        wall time in the pressure step (assembly + solve)
+// Wall time is real time (UseRealTime): OpenMP threads are not the benchmark's own threads.
+// Run: build/bench/bench_step [--benchmark_filter=...]   (docs/benchmarks.md has the figures)
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstddef>
+
+#include "shoal/core/parallel.hpp"
+#include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/rheology/phases.hpp"
+#include "shoal/scenes/dam_break.hpp"
+#include "shoal/scenes/lattice.hpp"
+
+namespace {
+
+constexpr double column_width = 1.0, column_height = 2.0, g = 9.81;
+constexpr int warm_up_steps = 3;
+
+template <class Solver>
+using scalar_of = typename Solver::particles_type::scalar_type;
+
+// The paper's ISPH composition (cubic spline, stress divergence, Morris Laplacian) and the
+// validated one (ConsistentISPH: quintic, Morris viscosity, consistent Laplacian near the surface).
+template <int D, class S>
+using PaperISPH = shoal::ThreeStepISPH<D, S>;
+template <int D, class S>
+using ValidatedISPH = shoal::ConsistentISPH<D, S>;
+template <int D, class S>
+using StandardSPH = shoal::WCSPH<D, S>;
+
+template <class Solver>
+typename Solver::Options options_for(double dx) {
+    typename Solver::Options o;
+    o.sph.dx = dx;
+    if constexpr (Solver::dim == 3) o.sph.gravity = shoal::Vec<scalar_of<Solver>, 3>(0, 0, -g);
+    if constexpr (requires { o.max_velocity; }) {
+        o.max_velocity = 2 * std::sqrt(g * column_height);  // shallow-water front speed
+        o.alpha = 0.1;
+    }
+    return o;
+}
+
+// 2D: the issue's tank. 3D: a column 0.5 m x 1 m x 0.5 m (x, y across, z up: width x height x
+// depth as 1 : 2 : 1 of a 0.5 m base) in a 2 m x 0.5 m x 1.5 m tank.
+template <class Solver>
+void build_tank(typename Solver::state_type& state, double dx, int layers, double rho0) {
+    using S = scalar_of<Solver>;
+    if constexpr (Solver::dim == 2) {
+        const shoal::DamBreakGeometry geometry{.column_width = column_width, .column_height = column_height};
+        shoal::build_dam_break(state.particles, geometry, dx, rho0, layers);
+    } else {
+        using V = shoal::Vec<S, 3>;
+        shoal::add_fluid_block(state.particles, V(0, 0, 0), V(S(0.5), S(0.5), S(1.0)), S(dx), S(rho0));
+        shoal::add_wall_box(state.particles, V(0, 0, 0), V(S(2.0), S(0.5), S(1.5)), S(dx), layers, S(rho0), true);
+    }
+}
+
+template <class Solver>
+void set_hydrostatic(Solver& solver, typename Solver::state_type& state) {
+    if constexpr (requires { solver.set_hydrostatic(state, 1.0); })
+        solver.set_hydrostatic(state, static_cast<scalar_of<Solver>>(Solver::dim == 2 ? column_height : 1.0));
+}
+
+// range(0): resolution (2D: a/dx; 3D: particles across the 0.5 m base), range(1): threads.
+template <class Solver>
+void BM_DamBreakStep(benchmark::State& bench) {
+    const double dx = (Solver::dim == 2 ? column_width : 0.5) / static_cast<double>(bench.range(0));
+    const int threads = static_cast<int>(bench.range(1));
+    const int previous_threads = shoal::max_threads();
+    shoal::set_threads(threads);
+    auto o = options_for<Solver>(dx);
+    typename Solver::state_type state;
+    build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
+    Solver solver(o);
+    set_hydrostatic(solver, state);
+    auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
+    for (int k = 0; k < warm_up_steps; ++k) step();
+
+    std::size_t fluid = 0;
+    for (std::size_t i = 0; i < state.particles.size(); ++i)
+        fluid += state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid;
+    double ppe_iterations = 0, ppe_seconds = 0, wall_seconds = 0;
+    for (auto _ : bench) {
+        const auto start = std::chrono::steady_clock::now();
+        step();
+        wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if constexpr (requires { solver.last_solve(); }) {
+            ppe_iterations += solver.last_solve().iterations;
+            ppe_seconds += solver.last_solve().seconds;
+        }
+    }
+    shoal::set_threads(previous_threads);
+
+    const auto steps = static_cast<double>(bench.iterations());
+    bench.counters["particles"] = static_cast<double>(state.particles.size());
+    bench.counters["fluid"] = static_cast<double>(fluid);
+    bench.counters["particle_steps_per_s"] =
+        benchmark::Counter(static_cast<double>(state.particles.size()) * steps, benchmark::Counter::kIsRate);
+    bench.counters["fluid_particle_steps_per_s"] = benchmark::Counter(static_cast<double>(fluid) * steps, benchmark::Counter::kIsRate);
+    if constexpr (requires { solver.last_solve(); }) {
+        bench.counters["ppe_iterations"] = ppe_iterations / steps;
+        bench.counters["ppe_share"] = wall_seconds > 0 ? ppe_seconds / wall_seconds : 0.0;
+    }
+}
+
+void resolutions_2d(benchmark::internal::Benchmark* b) {
+    for (int threads : {1, 2})
+        for (int a_over_dx : {50, 100, 200}) b->Args({a_over_dx, threads});
+    b->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+void resolution_3d(benchmark::internal::Benchmark* b) {
+    // The column is 0.5 x 0.5 x 1 m: n^2 x 2n fluid particles with n across; n = 37 gives 101,306.
+    for (int threads : {1, 2}) b->Args({37, threads});
+    b->ArgNames({"across", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<3, double>)->Apply(resolution_3d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<3, double>)->Apply(resolution_3d);
+
+// Scaling: per-particle cost of a step from 1e4 to 1e6 fluid particles (2D, the same tank,
+// dx = sqrt(2 m^2 / N)), one thread. Compare the counters' inverse, seconds per particle-step.
+void scaling_2d(benchmark::internal::Benchmark* b) {
+    // a/dx = 71, 224, 707: 2 (a/dx)^2 = 1.0e4, 1.0e5, 1.0e6 fluid particles.
+    for (int a_over_dx : {71, 224, 707}) b->Args({a_over_dx, 1});
+    b->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("Scaling/StandardSPH")->Apply(scaling_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Name("Scaling/PaperISPH")->Apply(scaling_2d);
+
+// A scene pays only for what it uses: the same one-phase Newtonian ISPH step written with the
+// general phase list (Phases<Newtonian>, one phase) and with two phases of the same law
+// (Phases<Newtonian, Newtonian>, every particle in phase 0: the two-phase sums run but change
+// nothing), against the plain Newtonian composition.
+template <int D, class S>
+using PaperISPHOnePhaseList = shoal::ThreeStepISPH<D, S, shoal::CubicSpline, shoal::CellList, shoal::Phases<shoal::Newtonian>>;
+template <int D, class S>
+using PaperISPHTwoPhaseList =
+    shoal::ThreeStepISPH<D, S, shoal::CubicSpline, shoal::CellList, shoal::Phases<shoal::Newtonian, shoal::Newtonian>>;
+void one_resolution(benchmark::internal::Benchmark* b) {
+    b->Args({100, 1})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Name("PayOnlyForUse/Newtonian")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPHOnePhaseList<2, double>)->Name("PayOnlyForUse/Phases1")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPHTwoPhaseList<2, double>)->Name("PayOnlyForUse/Phases2")->Apply(one_resolution);
+
+}  // namespace
+
+BENCHMARK_MAIN();
