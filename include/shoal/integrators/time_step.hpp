@@ -69,6 +69,7 @@ inline double choose_time_step(const TimeStepControl& control, const TimeStepLim
         return fixed->dt;
     }
     const auto& adaptive = std::get<AdaptiveTimeStep>(control);
+    adaptive.validate();
     const double dt = std::min(limits.smallest(), adaptive.max_dt);
     if (!(std::isfinite(dt) && dt > 0)) throw_invalid("adaptive dt", dt, "finite and > 0 (set max_dt)");
     if (dt < adaptive.min_dt)

@@ -216,6 +216,13 @@ public:
             if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i], phase_[i]);
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
+        phase_rho0_.resize(phase_count_v<Rheology>);
+        phase_rho0_over_stiffness_.resize(phase_count_v<Rheology>);
+        for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k) {
+            const auto phase = static_cast<std::uint8_t>(k);
+            phase_rho0_[k] = reference_density(phase);
+            phase_rho0_over_stiffness_[k] = reference_density(phase) / stiffness(phase);
+        }
         initialised_ = true;
     }
 
@@ -317,12 +324,17 @@ private:
         }
     }
 
-    // rho0 ((1 + rho0 g.(x_j - x_i) / B)^(1/gamma) - 1): the hydrostatic density of j relative to i
-    // (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190).
+    // rho0 ((1 + e)^(1/gamma) - 1) with e = rho0 g.(x_j - x_i) / B: the hydrostatic density of j
+    // relative to i (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190). Within a
+    // kernel support |e| is about 1e-4 (2 h rho0 g / B), where the cubic Taylor polynomial
+    // k e (1 + (k-1)/2 e (1 + (k-2)/3 e)), k = 1/gamma, is exact to a relative 1e-10 and saves the
+    // pow() per pair that took about half of a WCSPH step; larger |e| takes the pow().
     [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji, std::uint8_t phase) const {
-        const Scalar rho0 = reference_density(phase);
-        const Scalar ratio = Scalar(1) + rho0 * options_.sph.gravity.dot(x_ji) / stiffness(phase);
-        return rho0 * (static_cast<Scalar>(std::pow(std::max(ratio, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
+        const Scalar rho0 = phase_rho0_[phase];
+        const Scalar e = phase_rho0_over_stiffness_[phase] * options_.sph.gravity.dot(x_ji);
+        const auto k = static_cast<Scalar>(1.0 / options_.gamma);
+        if (std::abs(e) < Scalar(1e-3)) return rho0 * k * e * (Scalar(1) + (k - Scalar(1)) / Scalar(2) * e * (Scalar(1) + (k - Scalar(2)) / Scalar(3) * e));
+        return rho0 * (static_cast<Scalar>(std::pow(std::max(Scalar(1) + e, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
     }
 
     Options options_;
@@ -332,6 +344,7 @@ private:
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
     std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
+    std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_;  ///< per phase: rho0, rho0 / B
     std::vector<vec_type> viscous_velocity_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
