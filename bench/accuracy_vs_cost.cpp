@@ -101,9 +101,9 @@ Outcome dam_break(const Config& c, const std::vector<shoal::FrontPoint>& experim
     }
     typename Solver::state_type state;
     const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
-    shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0,
-                           shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
-    Solver solver(o);
+    const auto domain = shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0,
+                                               shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
+    Solver solver(o, domain);  // closed: a particle thrown out of the tank stops the run
     if constexpr (requires { solver.set_hydrostatic(state, 1.0f); }) solver.set_hydrostatic(state, static_cast<decltype(o.sph.dx)>(2 * a));
     auto ro = run_options(c, 3.0 / std::sqrt(2 * g / a));
     ro.output_every = ro.t_end / 60;
@@ -265,10 +265,10 @@ std::string csv_text(std::string s) {  // failure messages: no commas or newline
 
 // The configuration's columns of the CSV row, problem to scalar, each followed by a comma.
 std::string row_prefix(const Config& c) {
-    char text[256];
+    char dt[32] = "adaptive", text[256];
+    if (c.dt) std::snprintf(dt, sizeof dt, "%g", *c.dt);
     std::snprintf(text, sizeof text, "%s,%s,%s,%g,%d,%g,%s,%s,%s,", c.problem.c_str(), c.solver.c_str(), c.kernel.c_str(), c.h_over_dx,
-                  c.resolution, c.ppe_tolerance, c.pressure.c_str(), c.dt ? shoal::detail::to_text(*c.dt).c_str() : "adaptive",
-                  c.scalar.c_str());
+                  c.resolution, c.ppe_tolerance, c.pressure.c_str(), dt, c.scalar.c_str());
     return text;
 }
 

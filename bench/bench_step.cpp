@@ -13,12 +13,15 @@
 // Run: build/bench/bench_step [--benchmark_filter=...]   (docs/benchmarks.md has the figures)
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 
+#include "shoal/core/errors.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
@@ -86,7 +89,13 @@ void BM_DamBreakStep(benchmark::State& bench) {
     Solver solver(o);
     set_hydrostatic(solver, state);
     auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
-    for (int k = 0; k < warm_up_steps; ++k) step();
+    try {
+        for (int k = 0; k < warm_up_steps; ++k) step();
+    } catch (const shoal::error& e) {
+        bench.SkipWithError(e.what());
+        shoal::set_threads(previous_threads);
+        return;
+    }
 
     std::size_t fluid = 0;
     for (std::size_t i = 0; i < state.particles.size(); ++i)
@@ -94,7 +103,12 @@ void BM_DamBreakStep(benchmark::State& bench) {
     double ppe_iterations = 0, ppe_seconds = 0, wall_seconds = 0;
     for (auto _ : bench) {
         const auto start = std::chrono::steady_clock::now();
-        step();
+        try {
+            step();
+        } catch (const shoal::error& e) {  // a numerical failure ends the benchmark with its diagnosis
+            bench.SkipWithError(e.what());
+            break;
+        }
         wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if constexpr (requires { solver.last_solve(); }) {
             ppe_iterations += solver.last_solve().iterations;
@@ -128,7 +142,9 @@ void resolution_3d(benchmark::internal::Benchmark* b) {
 
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, float>)->Apply(resolutions_2d);
-BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Apply(resolutions_2d);
+// The paper's composition only at the coarsest resolution: on the dam break its pressures are
+// already unphysical within ten steps (docs/isph_status.md), so finer runs measure a blow-up.
+BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({50, 2})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<3, double>)->Apply(resolution_3d);
@@ -136,29 +152,34 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<3, double>)->Apply(resolution_
 
 // Scaling: per-particle cost of a step from 1e4 to 1e6 fluid particles (2D, the same tank,
 // dx = sqrt(2 m^2 / N)), one thread. Compare the counters' inverse, seconds per particle-step.
+// ISPH to 1e5 only: its serial incomplete factorisation makes a 1e6-particle step take minutes.
+template <int... Resolutions>
 void scaling_2d(benchmark::internal::Benchmark* b) {
-    // a/dx = 71, 224, 707: 2 (a/dx)^2 = 1.0e4, 1.0e5, 1.0e6 fluid particles.
-    for (int a_over_dx : {71, 224, 707}) b->Args({a_over_dx, 1});
+    for (int a_over_dx : {Resolutions...}) b->Args({a_over_dx, 1});
     b->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
-BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("Scaling/StandardSPH")->Apply(scaling_2d);
-BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Name("Scaling/PaperISPH")->Apply(scaling_2d);
+// a/dx = 71, 224, 707: 2 (a/dx)^2 = 1.0e4, 1.0e5, 1.0e6 fluid particles.
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("Scaling/StandardSPH")->Apply(scaling_2d<71, 224, 707>);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("Scaling/ValidatedISPH")->Apply(scaling_2d<71, 224>);
 
-// A scene pays only for what it uses: the same one-phase Newtonian ISPH step written with the
-// general phase list (Phases<Newtonian>, one phase) and with two phases of the same law
+// A scene pays only for what it uses: the validated one-phase Newtonian ISPH step written with
+// the general phase list (Phases<Newtonian>, one phase) and with two phases of the same law
 // (Phases<Newtonian, Newtonian>, every particle in phase 0: the two-phase sums run but change
 // nothing), against the plain Newtonian composition.
 template <int D, class S>
-using PaperISPHOnePhaseList = shoal::ThreeStepISPH<D, S, shoal::CubicSpline, shoal::CellList, shoal::Phases<shoal::Newtonian>>;
+using OnePhaseList = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Phases<shoal::Newtonian>>;
 template <int D, class S>
-using PaperISPHTwoPhaseList =
-    shoal::ThreeStepISPH<D, S, shoal::CubicSpline, shoal::CellList, shoal::Phases<shoal::Newtonian, shoal::Newtonian>>;
+using TwoPhaseList = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Phases<shoal::Newtonian, shoal::Newtonian>>;
 void one_resolution(benchmark::internal::Benchmark* b) {
     b->Args({100, 1})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
-BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Name("PayOnlyForUse/Newtonian")->Apply(one_resolution);
-BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPHOnePhaseList<2, double>)->Name("PayOnlyForUse/Phases1")->Apply(one_resolution);
-BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPHTwoPhaseList<2, double>)->Name("PayOnlyForUse/Phases2")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("PayOnlyForUse/Newtonian")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, OnePhaseList<2, double>)->Name("PayOnlyForUse/Phases1")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, TwoPhaseList<2, double>)->Name("PayOnlyForUse/Phases2")->Apply(one_resolution);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("PayOnlyForUse/WCSPHNewtonian")->Apply(one_resolution);
+template <int D, class S>
+using WCSPHTwoPhaseList = shoal::WCSPH<D, S, shoal::CubicSpline, shoal::CellList, shoal::Phases<shoal::Newtonian, shoal::Newtonian>>;
+BENCHMARK_TEMPLATE(BM_DamBreakStep, WCSPHTwoPhaseList<2, double>)->Name("PayOnlyForUse/WCSPHPhases2")->Apply(one_resolution);
 
 }  // namespace
 

@@ -78,8 +78,8 @@ int simulate(const Options& opt) {
     configure<Solver>(so, opt);
     typename Solver::state_type state;
     const int layers = shoal::wall_layers_for<Kernel<2, double>>(so.sph.h_over_dx);
-    shoal::build_dam_break(state.particles, opt.geometry, opt.dx, so.sph.rho0, layers);
-    Solver solver(so);
+    const auto domain = shoal::build_dam_break(state.particles, opt.geometry, opt.dx, so.sph.rho0, layers);
+    Solver solver(so, domain);  // closed: a particle thrown out of the tank stops the run with exit code 3
     if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, opt.geometry.column_height);
     std::optional<double> t_restart;
     if (!opt.restart.empty()) {

@@ -11,7 +11,7 @@ function(shoal_add_test_suite name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
-shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp)
+shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp core/test_bad_input.cpp)
 shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp)
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp)
@@ -23,7 +23,7 @@ shoal_add_test_suite(test_io io/test_checkpoint.cpp)
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
-    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp)
+    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()

@@ -5,12 +5,15 @@
 /// Every message names the parameter (or particle index), the offending value and the
 /// valid range, so that a typo in a scene file is found at once.
 
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <type_traits>
 
 namespace shoal {
 
@@ -56,8 +59,15 @@ public:
 
 namespace detail {
 
+/// Text of a value for a message: floating-point values in their shortest form that reads back
+/// to the same value (0.1, not 0.10000000000000001), everything else through operator<<.
 template <class T>
 std::string to_text(const T& value) {
+    if constexpr (std::is_floating_point_v<T>) {
+        char text[64];
+        const auto [end, status] = std::to_chars(text, text + sizeof text, value);
+        if (status == std::errc{}) return std::string(text, end);
+    }
     std::ostringstream os;
     os.precision(17);
     os << value;

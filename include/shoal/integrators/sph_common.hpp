@@ -61,6 +61,9 @@ struct State {
     std::size_t step = 0;
 };
 
+/// \brief Particles closer than this fraction of dx count as coincident and are refused.
+inline constexpr double coincident_fraction = 1e-6;
+
 /// \brief Kernel, neighbour search and smoothing length, with the loops every solver needs.
 template <int Dim, class Scalar, Kernel KernelT, NeighbourSearch NeighboursT>
 class Neighbourhood {
@@ -82,6 +85,26 @@ public:
             built_ = true;
         } else {
             search_.update(x);
+        }
+    }
+
+    /// \brief Refuses two particles closer than `min_distance` (coincident particles: the pair
+    /// terms divide by r_ij, and the pair's forces would be undefined) among the n particles of
+    /// the last update(). One serial sweep: solvers call it once, when they start.
+    void check_coincident(std::size_t n, Scalar min_distance) const {
+        const Scalar limit = min_distance * min_distance;
+        for (std::size_t i = 0; i < n; ++i) {
+            std::size_t other = n;
+            Scalar distance = 0;
+            search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
+                if (j > i && r2 < limit && other == n) {
+                    other = j;
+                    distance = std::sqrt(r2);
+                }
+            });
+            if (other < n)
+                throw_invalid("distance between particles " + std::to_string(i) + " and " + std::to_string(other), distance,
+                              ">= " + detail::to_text(min_distance) + " m (coincident particles)");
         }
     }
 

@@ -230,6 +230,7 @@ public:
         detail::check_phases(p, phase_count_v<Rheology>);
         resize_scratch(p.size());
         hood_.update(p[field::position]);
+        hood_.check_coincident(p.size(), static_cast<Scalar>(coincident_fraction * options_.sph.dx));
         if (state.step == 0) density(p[field::mass], p[field::density]);
         initialised_ = true;
     }

@@ -203,6 +203,8 @@ public:
         auto& p = state.particles;
         detail::check_scene(p, hood_.domain());
         detail::check_phases(p, phase_count_v<Rheology>);
+        hood_.update(p[field::position]);
+        hood_.check_coincident(p.size(), static_cast<Scalar>(coincident_fraction * options_.sph.dx));
         const std::size_t n = p.size();
         is_fluid_.assign(n, 0);
         phase_.assign(n, 0);

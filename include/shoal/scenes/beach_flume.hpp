@@ -109,6 +109,7 @@ public:
     /// \brief Free-surface elevation above still water at x (m from the wave-maker's rest face),
     /// from the fluid (water and sand) over the rigid bed; a 2 dx wide hat-weighted column.
     [[nodiscard]] double surface_elevation(double x) const {
+        require_in_range("gauge x", x, 0.0, geometry_.length);
         return shoal::surface_elevation(state_.particles, x, 2 * dx(), dx() * dx(),
                                         std::max(geometry_.depth, geometry_.bed(x)) - geometry_.rigid_bed(x));
     }

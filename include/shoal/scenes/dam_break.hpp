@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
 #include "shoal/core/vec.hpp"
@@ -41,8 +42,11 @@ struct DamBreakGeometry {
 
 /// \brief Fills `particles` with the 2D dam break: the column on the lattice of spacing dx, and
 /// `layers` layers of wall particles around the tank (open top). `mass` as in add_fluid_block.
+/// Returns a closed domain around the tank and its walls, up to twice the tank's height: given
+/// to the solver, it turns a particle thrown out of the tank into a diagnosed failure.
 template <class P>
-void build_dam_break(P& particles, const DamBreakGeometry& g, double dx, double rho0, int layers, double mass = 0) {
+Domain<2, typename P::scalar_type> build_dam_break(P& particles, const DamBreakGeometry& g, double dx, double rho0, int layers,
+                                                   double mass = 0) {
     static_assert(P::dim == 2, "shoal: the dam-break scene is 2D");
     g.validate();
     require_positive("dx", dx);
@@ -52,6 +56,8 @@ void build_dam_break(P& particles, const DamBreakGeometry& g, double dx, double 
         throw_invalid("dx", dx, "at most half the column width and height");
     add_fluid_block(particles, V(0, 0), V(S(g.column_width), S(g.column_height)), S(dx), S(rho0), 0, S(mass));
     add_wall_box(particles, V(0, 0), V(S(g.tank_length), S(g.tank_height)), S(dx), layers, S(rho0), true, S(mass));
+    const S margin = S((layers + 1) * dx);
+    return Domain<2, S>{V(-margin, -margin), V(S(g.tank_length) + margin, S(2 * g.tank_height)), {Boundary::closed, Boundary::closed}};
 }
 
 /// \brief Surge-front position (from the upstream wall) and residual column height (at the
