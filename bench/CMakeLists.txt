@@ -19,10 +19,16 @@ target_link_libraries(bench_step PRIVATE shoal::shoal shoal_warnings benchmark::
 # The speed-versus-accuracy study (docs/accuracy_vs_cost.md); its reduced grid runs as a test.
 add_executable(accuracy_vs_cost accuracy_vs_cost.cpp)
 target_link_libraries(accuracy_vs_cost PRIVATE shoal::shoal shoal_warnings)
+if(NOT SHOAL_VALIDATION_DATA_DIR)
+  set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation")
+endif()
 target_compile_definitions(accuracy_vs_cost PRIVATE
-  SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation"
+  SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}"
   SHOAL_PLOT_ACCURACY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy_vs_cost.py")
-if(SHOAL_BUILD_TESTS)
+# The study compares the dam break with Martin & Moyce's table: its test needs the data.
+if(SHOAL_BUILD_TESTS AND NOT EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
+  message(WARNING "validation data not found in ${SHOAL_VALIDATION_DATA_DIR}: the accuracy study's test is left out")
+elseif(SHOAL_BUILD_TESTS)
   find_program(SHOAL_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_test(NAME bench_accuracy_vs_cost_reduced
     COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_accuracy_vs_cost.py
