@@ -16,7 +16,7 @@ endif()
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE shoal::shoal shoal_warnings benchmark::benchmark)
 
-# The speed-versus-accuracy study (docs/accuracy_vs_cost.md); its reduced grid runs as a test.
+# The speed-versus-accuracy study (docs/accuracy/accuracy_vs_cost.md); its reduced grid runs as a test.
 add_executable(accuracy_vs_cost accuracy_vs_cost.cpp)
 target_link_libraries(accuracy_vs_cost PRIVATE shoal::shoal shoal_warnings)
 if(NOT SHOAL_VALIDATION_DATA_DIR)
@@ -41,5 +41,5 @@ target_link_libraries(viscous_step_trade PRIVATE shoal::shoal shoal_warnings)
 
 # Benchmarks are built with the tests but never run as timed tests; run them by hand:
 #   build/bench/bench_kernels   build/bench/bench_neighbours   build/bench/bench_step   build/bench/viscous_step_trade
-#   build/bench/accuracy_vs_cost --out docs/accuracy   (about an hour; docs/accuracy_vs_cost.md)
+#   build/bench/accuracy_vs_cost --out docs/accuracy   (about 25 minutes; docs/accuracy/accuracy_vs_cost.md)
 add_custom_target(bench DEPENDS bench_kernels bench_neighbours bench_step accuracy_vs_cost viscous_step_trade)

@@ -9,7 +9,7 @@
 // h/dx, resolution (a/dx or particles across), PPE tolerance, implicit (BiCGSTAB) or explicit
 // (Jacobi relaxation) pressure, fixed dt (the paper's 2e-5 s) or adaptive, float or double.
 // The grid varies one choice at a time around each solver's default, plus a resolution sweep
-// of every solver (docs/accuracy_vs_cost.md lists it).
+// of every solver (docs/benchmarks.md lists it).
 //
 //   build/bench/accuracy_vs_cost [--grid full|reduced] [--out DIR] [--threads N]
 //
@@ -231,7 +231,7 @@ std::vector<Config> grid(bool reduced) {
             {
                 Config c = base;
                 c.scalar = "float";
-                if (solver != "wcsph") c.ppe_tolerance = 1e-4;  // single precision stalls near 1e-5 (docs/accuracy_vs_cost.md)
+                if (solver != "wcsph") c.ppe_tolerance = 1e-4;  // single precision stalls near 1e-5 (docs/accuracy/accuracy_vs_cost.md)
                 out.push_back(c);
             }
             if (!reduced) {  // the paper's fixed dt, at the coarsest resolution (20,000-35,000 steps)
@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
     std::string grid_name = "full", out_dir = "accuracy_vs_cost_out", data_dir = SHOAL_VALIDATION_DATA_DIR, filter;
     int threads = 0;
     shoal::CommandLine cli("accuracy_vs_cost", "Speed against accuracy: dam break and Poiseuille flow over a grid of solver choices.");
-    cli.choice("grid", grid_name, "full (about an hour on 2 cores) or reduced (CI, about a minute)", {"full", "reduced"})
+    cli.choice("grid", grid_name, "full (about 25 minutes on 2 cores) or reduced (CI, about a minute)", {"full", "reduced"})
         .text("out", out_dir, "output folder")
         .text("validation-data", data_dir, "folder with the Martin & Moyce table")
         .text("filter", filter, "run only the configurations whose CSV row starts with this text, e.g. 'dam_break,isph,'")
