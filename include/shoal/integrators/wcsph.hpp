@@ -218,6 +218,7 @@ public:
             if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i], phase_[i]);
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
+        inverse_gamma_ = static_cast<Scalar>(1.0 / options_.gamma);
         phase_rho0_.resize(phase_count_v<Rheology>);
         phase_rho0_over_stiffness_.resize(phase_count_v<Rheology>);
         for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k) {
@@ -334,7 +335,7 @@ private:
     [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji, std::uint8_t phase) const {
         const Scalar rho0 = phase_rho0_[phase];
         const Scalar e = phase_rho0_over_stiffness_[phase] * options_.sph.gravity.dot(x_ji);
-        const auto k = static_cast<Scalar>(1.0 / options_.gamma);
+        const Scalar k = inverse_gamma_;
         if (std::abs(e) < Scalar(1e-3)) return rho0 * k * e * (Scalar(1) + (k - Scalar(1)) / Scalar(2) * e * (Scalar(1) + (k - Scalar(2)) / Scalar(3) * e));
         return rho0 * (static_cast<Scalar>(std::pow(std::max(Scalar(1) + e, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
     }
@@ -347,6 +348,7 @@ private:
     std::vector<unsigned char> is_fluid_;
     std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
     std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_;  ///< per phase: rho0, rho0 / B
+    Scalar inverse_gamma_ = 0;                                    ///< 1 / gamma, for the pair loop
     std::vector<vec_type> viscous_velocity_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
