@@ -22,6 +22,9 @@ option(SHOAL_BUILD_BENCH "Build the shoal microbenchmarks" ${_shoal_top})
 option(SHOAL_USE_OPENMP "Parallelise particle loops with OpenMP when available" ON)
 option(SHOAL_WARNINGS_AS_ERRORS "Treat warnings as errors in shoal's own tests, examples and benchmarks" OFF)
 option(SHOAL_INSTALL "Generate the install target" ${_shoal_top})
+option(SHOAL_SANITIZE "Build shoal's own tests, examples and benchmarks with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHOAL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; needs SHOAL_BUILD_TESTS)" OFF)
+set(SHOAL_FUZZ_SECONDS 30 CACHE STRING "seconds each fuzz target runs as a ctest (label fuzz)")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -47,6 +50,12 @@ message(STATUS "shoal ${PROJECT_VERSION}: OpenMP ${SHOAL_WITH_OPENMP}")
 add_library(shoal_warnings INTERFACE)
 target_compile_options(shoal_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${SHOAL_WARNINGS_AS_ERRORS}>:-Werror>)
+# Sanitizers ride on the same interface target, so every own target gets them and consumers never do.
+# Any report is fatal (-fno-sanitize-recover): a sanitized test that passes saw none.
+if(SHOAL_SANITIZE)
+  target_compile_options(shoal_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(shoal_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 if(SHOAL_INSTALL)
   install(DIRECTORY include/shoal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

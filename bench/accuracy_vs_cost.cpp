@@ -93,18 +93,11 @@ template <class Solver>
 Outcome dam_break(const Config& c, const std::vector<shoal::FrontPoint>& experiment) {
     const double dx = a / c.resolution;
     typename Solver::Options o;
-    o.sph.dx = static_cast<decltype(o.sph.dx)>(dx);
-    set_common<Solver>(o, c);
-    if constexpr (requires { o.max_velocity; }) {
-        o.max_velocity = 2 * std::sqrt(g * 2 * a);  // shallow-water front speed
-        o.alpha = 0.1;
-    }
-    typename Solver::state_type state;
     const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
-    const auto domain = shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0,
-                                               shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx));
-    Solver solver(o, domain);  // closed: a particle thrown out of the tank stops the run
-    if constexpr (requires { solver.set_hydrostatic(state, 1.0f); }) solver.set_hydrostatic(state, static_cast<decltype(o.sph.dx)>(2 * a));
+    shoal::configure_dam_break(o, dx, geometry);
+    set_common<Solver>(o, c);
+    typename Solver::state_type state;
+    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);  // closed: a particle thrown out of the tank stops the run
     auto ro = run_options(c, 3.0 / std::sqrt(2 * g / a));
     ro.output_every = ro.t_end / 60;
     std::vector<shoal::FrontPoint> front;

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,18 +34,41 @@ struct Options {
 };
 
 inline std::vector<double> parse_gauges(const std::string& text, double length) {
-    std::vector<double> xs;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        char* end = nullptr;
-        const double x = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !(x > 0 && x < length))
-            throw shoal::invalid_argument("option --gauges: '" + item + "' is not a position in (0, " + shoal::detail::to_text(length) +
-                                          ") m from the wave-maker");
-        xs.push_back(x);
-    }
-    return xs;
+    return shoal::parse_number_list("gauges", text, 0.0, length, true, "gauge position (m from the wave-maker)");
+}
+
+// The two drivers' defaults: the paper's open beach, and its flume shortened to 16.5 m with a
+// seawall whose seaward face stands at 15.5 m, just seaward of the still-water shoreline (16 m).
+inline Options open_beach_defaults() {
+    Options opt;
+    opt.out = "open_beach_out";
+    return opt;
+}
+inline Options seawall_defaults() {
+    Options opt;
+    opt.out = "seawall_out";
+    opt.geometry.length = 16.5;
+    opt.geometry.seawall = 15.5;
+    return opt;
+}
+
+inline shoal::SineVelocity<2, double> wave_maker(const Options& opt) {
+    return {.amplitude = opt.wave_amplitude, .period = opt.wave_period};
+}
+
+inline shoal::RunOptions run_options(const Options& opt) {
+    return shoal::run_options_in(opt.out, opt.t_end, opt.output_every, opt.dt, opt.checkpoint_every);
+}
+
+// Every check that needs no particles, before anything is built or written (the flume's
+// constructor checks the geometry against dx again). The option fuzzer (tests/fuzz) calls it.
+inline void check_options(const Options& opt) {
+    wave_maker(opt).validate();
+    run_options(opt).validate();
+    parse_gauges(opt.gauges, opt.geometry.length);
+    if (!(opt.vtu_every > 0)) shoal::throw_invalid("option --vtu-every", opt.vtu_every, "> 0 s");
+    opt.geometry.validate();
+    opt.materials.validate();
 }
 
 // The pictures: snapshots coloured by phase, by plot_beach.py (matplotlib, meshio). A missing
@@ -70,17 +92,12 @@ void configure(typename Solver::Options& o, const Options& opt) {
 
 template <class Solver>
 int simulate(const char* program, const Options& opt) {
+    check_options(opt);
     typename Solver::Options so;
     configure<Solver>(so, opt);
-    const shoal::SineVelocity<2, double> wave{.amplitude = opt.wave_amplitude, .period = opt.wave_period};
-    wave.validate();
-    shoal::RunOptions run;
-    run.t_end = opt.t_end;
-    run.output_every = opt.output_every;
-    if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
-    run.validate();
+    const auto wave = wave_maker(opt);
+    shoal::RunOptions run = run_options(opt);
     const std::vector<double> gauges = parse_gauges(opt.gauges, opt.geometry.length);
-    if (!(opt.vtu_every > 0)) shoal::throw_invalid("option --vtu-every", opt.vtu_every, "> 0 s");
     shoal::BeachFlume<Solver> flume(opt.geometry, opt.materials, wave, so);  // validates everything before any file
     std::optional<double> t_restart;
     if (!opt.restart.empty()) {  // the flume above still gives the starting profile the metrics compare with
@@ -92,9 +109,6 @@ int simulate(const char* program, const Options& opt) {
         if (!(opt.t_end > *t_restart))
             shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
     }
-    run.checkpoint_every = opt.checkpoint_every;
-    run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
-    run.failure_file = std::filesystem::path(opt.out) / "last_good_state.bin";  // written only on a numerical failure
     const auto sand0 = flume.phase_totals(1);
     std::fprintf(stderr, "%s: %zu water + %zu sand = %zu fluid particles, %zu wall (%zu piston); shoreline at %.3f m\n", program,
                  flume.scene().water, flume.scene().sand, flume.scene().water + flume.scene().sand, flume.scene().walls,
@@ -147,7 +161,9 @@ inline void apply_quick(Options& opt) {
     opt.vtu_every = 1.0;
 }
 
-inline int main(int argc, char** argv, const char* program, const char* about, Options opt) {
+// Reads the command line into `opt` (the --quick preset first, then every option given).
+// Returns false when --help was asked. Throws shoal::invalid_argument naming a bad option.
+inline bool parse(int argc, const char* const* argv, const char* program, const char* about, Options& opt) {
     for (int k = 1; k < argc; ++k)
         if (std::strcmp(argv[k], "--quick") == 0) apply_quick(opt);
     shoal::CommandLine cli(program, about);
@@ -182,8 +198,12 @@ inline int main(int argc, char** argv, const char* program, const char* about, O
         .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots");
     if (g.has_seawall())
         cli.number("seawall-x", g.seawall, "seaward face of the seawall, m from the wave-maker", 0.0, 1e3);
+    return cli.parse(argc, argv);
+}
+
+inline int main(int argc, char** argv, const char* program, const char* about, Options opt) {
     return shoal::driver_main(program, [&] {
-        if (!cli.parse(argc, argv)) return 0;
+        if (!parse(argc, argv, program, about, opt)) return 0;
         if (opt.threads > 0) shoal::set_threads(opt.threads);
         if (opt.solver == "wcsph") return simulate<shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::WaterSand>>(program, opt);
         std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);

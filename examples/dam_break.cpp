@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 #include <vector>
 #include <string>
 #include <utility>
@@ -23,33 +22,11 @@
 #include <shoal/scenes/dam_break.hpp>
 #include <shoal/scenes/probes.hpp>
 
+#include "dam_break_options.hpp"
+
 namespace {
-
-struct Options {
-    std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
-    std::string restart;
-    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1, checkpoint_every = 0;
-    std::optional<double> dt;
-    shoal::DamBreakGeometry geometry{};
-    int threads = 0;
-    std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
-    double alpha = 0.02;        // WCSPH artificial viscosity
-};
-
-std::vector<double> parse_heights(const std::string& text, double tank_height) {
-    std::vector<double> heights;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        char* end = nullptr;
-        const double y = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !(y >= 0 && y <= tank_height))
-            throw shoal::invalid_argument("option --probe-heights: '" + item + "' is not a height in [0, " +
-                                          shoal::detail::to_text(tank_height) + "] m");
-        heights.push_back(y);
-    }
-    return heights;
-}
+using dam_break::Options;
+using dam_break::parse_heights;
 
 // OUT/front.png: the front against Martin & Moyce, drawn by plot_dam_break.py (matplotlib).
 // A missing plotter is a warning: the CSV is the result, the picture a convenience.
@@ -63,24 +40,12 @@ void plot_front(const Options& opt) {
         std::fprintf(stderr, "dam_break: warning: could not draw %s/front.png (needs python3-matplotlib)\n", opt.out.c_str());
 }
 
-template <class Solver>
-void configure(typename Solver::Options& o, const Options& opt) {
-    o.sph.dx = opt.dx;
-    if constexpr (requires { o.max_velocity; }) {
-        o.max_velocity = 2 * std::sqrt(9.81 * opt.geometry.column_height);  // shallow-water front speed
-        o.alpha = opt.alpha;
-    }
-}
-
 template <template <int, class> class Kernel, class Solver>
 int simulate(const Options& opt) {
     typename Solver::Options so;
-    configure<Solver>(so, opt);
+    shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
     typename Solver::state_type state;
-    const int layers = shoal::wall_layers_for<Kernel<2, double>>(so.sph.h_over_dx);
-    const auto domain = shoal::build_dam_break(state.particles, opt.geometry, opt.dx, so.sph.rho0, layers);
-    Solver solver(so, domain);  // closed: a particle thrown out of the tank stops the run with exit code 3
-    if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, opt.geometry.column_height);
+    auto solver = shoal::make_dam_break<Solver>(state, so, opt.geometry);  // closed: a particle thrown out of the tank stops the run with exit code 3
     std::optional<double> t_restart;
     if (!opt.restart.empty()) {
         const std::size_t built = state.particles.size();
@@ -92,13 +57,7 @@ int simulate(const Options& opt) {
             shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
     }
 
-    shoal::RunOptions run;
-    run.t_end = opt.t_end;
-    run.output_every = opt.output_every;
-    if (opt.dt) run.time_step = shoal::FixedTimeStep{.dt = *opt.dt};
-    run.checkpoint_every = opt.checkpoint_every;
-    run.checkpoint_file = std::filesystem::path(opt.out) / "checkpoint.bin";
-    run.failure_file = std::filesystem::path(opt.out) / "last_good_state.bin";  // written only on a numerical failure
+    const shoal::RunOptions run = shoal::run_options_in(opt.out, opt.t_end, opt.output_every, opt.dt, opt.checkpoint_every);
     run.validate();  // before anything is written
 
     const std::vector<double> probes = parse_heights(opt.probe_heights, opt.geometry.tank_height);
@@ -143,32 +102,10 @@ int with_kernel(const Options& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    Options opt;
-    shoal::CommandLine cli("dam_break", "2D dam break (Martin & Moyce 1952 geometry by default: column a x 2a).");
-    cli.choice("solver", opt.solver, "time integration scheme", {"isph", "wcsph"})
-        .choice("ppe-operator", opt.ppe_operator,
-                "ISPH pressure operator: consistent (div of the pressure gradient) or morris (the paper's, P = 0 on the flagged surface)",
-                {"consistent", "morris"})
-        .choice("kernel", opt.kernel, "smoothing kernel", {"cubic", "wendland-c2", "wendland-c4", "quintic"})
-        .number("dx", opt.dx, "particle spacing, m", 1e-4, 1.0)
-        .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e4)
-        .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive)", 1e-9, 1.0)
-        .number("column-width", opt.geometry.column_width, "water column width a, m", 1e-3, 1e3)
-        .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
-        .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)
-        .number("tank-height", opt.geometry.tank_height, "tank height, m", 1e-3, 1e3)
-        .number("output-every", opt.output_every, "seconds between front.csv rows", 1e-6, 1e4)
-        .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
-        .text("out", opt.out, "output folder")
-        .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
-        .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
-        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
-        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
-        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e4)
-        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
+    dam_break::Options opt;
     return shoal::driver_main("dam_break", [&] {
-        if (!cli.parse(argc, argv)) return 0;
-        opt.geometry.validate();
+        if (!dam_break::parse(argc, argv, opt)) return 0;
+        dam_break::check_options(opt);
         if (opt.threads > 0) shoal::set_threads(opt.threads);
         if (opt.kernel == "cubic") return with_kernel<shoal::CubicSpline>(opt);
         if (opt.kernel == "wendland-c2") return with_kernel<shoal::WendlandC2>(opt);

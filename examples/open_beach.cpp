@@ -6,8 +6,6 @@
 #include "beach_driver.hpp"
 
 int main(int argc, char** argv) {
-    beach::Options opt;
-    opt.out = "open_beach_out";
     return beach::main(argc, argv, "open_beach", "The paper's open sandy beach under piston waves (2D, water over Cross-fluid sand).",
-                       opt);
+                       beach::open_beach_defaults());
 }

@@ -5,9 +5,6 @@
 #include "beach_driver.hpp"
 
 int main(int argc, char** argv) {
-    beach::Options opt;
-    opt.out = "seawall_out";
-    opt.geometry.length = 16.5;
-    opt.geometry.seawall = 15.5;
-    return beach::main(argc, argv, "seawall", "The paper's sandy beach with a vertical seawall under piston waves (2D).", opt);
+    return beach::main(argc, argv, "seawall", "The paper's sandy beach with a vertical seawall under piston waves (2D).",
+                       beach::seawall_defaults());
 }

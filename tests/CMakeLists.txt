@@ -15,9 +15,9 @@ shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core
 shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp)
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp)
-shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp integrators/test_reproducibility.cpp)
+shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp integrators/test_reproducibility.cpp integrators/test_failure_diagnostics.cpp)
 shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp operators/test_shear_rate.cpp)
-shoal_add_test_suite(test_io io/test_checkpoint.cpp)
+shoal_add_test_suite(test_io io/test_checkpoint.cpp io/test_cli.cpp)
 
 # Validation against analytic solutions and experiments (slower; ctest label "validation").
 # The experimental data live outside the repository, in ../shared/data/validation.
@@ -34,6 +34,10 @@ target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2
 target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
 catch_discover_tests(test_validation TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "validation"
                      ENVIRONMENT "OMP_NUM_THREADS=1")
+
+if(SHOAL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"

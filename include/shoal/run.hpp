@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <variant>
 
 #include "shoal/core/domain.hpp"
@@ -21,6 +22,7 @@
 #include "shoal/core/fields.hpp"
 #include "shoal/integrators/time_step.hpp"
 #include "shoal/io/checkpoint.hpp"
+#include "shoal/rheology/phases.hpp"
 
 namespace shoal {
 
@@ -33,6 +35,13 @@ struct RunOptions {
     double checkpoint_every = 0.0;                   ///< simulated s between checkpoints (0: none)
     std::filesystem::path checkpoint_file{};         ///< where checkpoints go (empty: none, not even on a signal)
     std::filesystem::path failure_file{};            ///< on a numerical failure the last good state goes here (a checkpoint; empty: not kept)
+    /// Largest compression (rho - rho0)/rho0 of a fluid particle (rho0 its phase's) allowed after
+    /// a step; beyond it the run stops with numerical_failure (0: no check). Normal runs stay far
+    /// below the default: measured maxima 0.25 % (WCSPH dam break), 1.5 % (WCSPH beach), 6.8 %
+    /// (ConsistentISPH's summation density rho* on the dam break). Only compression is bounded:
+    /// a summation density is legitimately low at a free surface (a lone splash particle has
+    /// about 0.3 rho0).
+    double max_density_error = 0.2;
 
     void validate() const {
         require_positive("t_end", t_end);
@@ -41,9 +50,25 @@ struct RunOptions {
         if (checkpoint_every > 0 && checkpoint_file.empty())
             throw_invalid("checkpoint_every", checkpoint_every, "0 unless a checkpoint file is given");
         require_non_negative("progress_every_s", progress_every_s);
+        require_non_negative("max_density_error", max_density_error);
         std::visit([](const auto& c) { c.validate(); }, time_step);
     }
 };
+
+/// \brief The run options of a driver that writes into directory `out`: periodic checkpoints to
+/// out/checkpoint.bin and, on a numerical failure, the last good state to out/last_good_state.bin;
+/// `fixed_dt` set means a fixed step, absent the adaptive one.
+inline RunOptions run_options_in(const std::filesystem::path& out, double t_end, double output_every,
+                                 std::optional<double> fixed_dt, double checkpoint_every) {
+    RunOptions run;
+    run.t_end = t_end;
+    run.output_every = output_every;
+    if (fixed_dt) run.time_step = FixedTimeStep{.dt = *fixed_dt};
+    run.checkpoint_every = checkpoint_every;
+    run.checkpoint_file = out / "checkpoint.bin";
+    run.failure_file = out / "last_good_state.bin";
+    return run;
+}
 
 /// \brief What a run did; `line()` is the summary every driver prints on stderr.
 struct RunSummary {
@@ -90,6 +115,36 @@ void check_finite(const P& p, std::size_t step, double time) {
                                     " after step " + std::to_string(step) + " at t = " + to_text(time) +
                                     " s (last finite position " + Domain<P::dim, typename P::scalar_type>::format(
                                                                      p[field::position_old][i]) + ")");
+    }
+}
+
+/// Throws numerical_failure naming the fluid particle compressed most, when its compression
+/// (rho - rho0)/rho0 exceeds `bound` (0: no check).
+template <class Solver, class P>
+void check_density(const Solver& solver, const P& p, double bound, std::size_t step, double time) {
+    if constexpr (requires { solver.options().rheology; }) {
+        if (!(bound > 0)) return;
+        const auto& o = solver.options();
+        const PhaseTable<std::remove_cvref_t<decltype(o.rheology)>> phases{o.rheology, static_cast<double>(o.sph.rho0)};
+        const auto rho = p[field::density];
+        const auto kind = p[field::kind];
+        const auto phase = p[field::phase];
+        double worst = 0;
+        std::size_t worst_i = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (kind[i] != ParticleKind::fluid) continue;
+            const double e = static_cast<double>(rho[i]) / phases.rho0(phase[i]) - 1;
+            if (e > worst) {
+                worst = e;
+                worst_i = i;
+            }
+        }
+        if (worst > bound)
+            throw numerical_failure("shoal: density error beyond its bound after step " + std::to_string(step) + " at t = " +
+                                    to_text(time) + " s: particle " + std::to_string(worst_i) + " at " +
+                                    Domain<P::dim, typename P::scalar_type>::format(p[field::position][worst_i]) + " has rho = " +
+                                    to_text(static_cast<double>(rho[worst_i])) + ", (rho - rho0)/rho0 = " + to_text(worst) +
+                                    " > max_density_error = " + to_text(bound) + " (a sign of a blow-up: lower dt)");
     }
 }
 }  // namespace detail
@@ -143,6 +198,7 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
                                         " at t = " + detail::to_text(state.time) + " s: " + e.what());
             }
             detail::check_finite(state.particles, state.step, state.time);
+            detail::check_density(solver, state.particles, options.max_density_error, state.step, state.time);
         } catch (const numerical_failure& e) {
             if (!last_good) throw;
             write_checkpoint(options.failure_file, *last_good, signature);

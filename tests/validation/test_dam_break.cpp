@@ -46,10 +46,7 @@ DamBreakRun dam_break(typename Solver::Options o, const char* label) {
     o.sph.dx = dx;
     typename Solver::state_type state;
     const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
-    const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
-    shoal::build_dam_break(state.particles, geometry, dx, o.sph.rho0, layers);
-    Solver solver(o);
-    if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, 2 * a);
+    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);
     shoal::RunOptions ro;
     ro.t_end = 3.0 / std::sqrt(2 * g / a);
     ro.output_every = ro.t_end / 60;

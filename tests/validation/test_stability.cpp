@@ -18,6 +18,7 @@
 namespace {
 
 constexpr double g = 9.81, a = 1.0;
+const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
 
 enum class Outcome { finished, refused, numerical_failure };
 const char* name(Outcome o) { return o == Outcome::finished ? "finished" : o == Outcome::refused ? "refused" : "numerical failure"; }
@@ -33,12 +34,8 @@ struct Trial {
 template <class Solver>
 typename Solver::Options dam_break_options(double h_over_dx) {
     typename Solver::Options o;
-    o.sph.dx = a / 10;
     o.sph.h_over_dx = h_over_dx;
-    if constexpr (requires { o.max_velocity; }) {
-        o.max_velocity = 2 * std::sqrt(g * 2 * a);
-        o.alpha = 0.1;
-    }
+    shoal::configure_dam_break(o, a / 10, geometry);
     return o;
 }
 
@@ -47,11 +44,7 @@ template <class Solver>
 Trial dam_break(const shoal::TimeStepControl& control, double t_end, double h_over_dx = 1.3) {
     const auto o = dam_break_options<Solver>(h_over_dx);
     typename Solver::state_type state;
-    const shoal::DamBreakGeometry geometry{.column_width = a, .column_height = 2 * a, .tank_length = 4 * a, .tank_height = 3 * a};
-    const auto domain = shoal::build_dam_break(state.particles, geometry, o.sph.dx, o.sph.rho0,
-                                               shoal::wall_layers_for<typename Solver::kernel_type>(h_over_dx));
-    Solver solver(o, domain);  // closed: a particle thrown out of the tank stops the run
-    if constexpr (requires { solver.set_hydrostatic(state, 1.0); }) solver.set_hydrostatic(state, 2 * a);
+    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);  // closed: a particle thrown out of the tank stops the run
     shoal::RunOptions ro;
     ro.t_end = t_end;
     ro.progress_every_s = 0;

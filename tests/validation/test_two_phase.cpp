@@ -44,6 +44,7 @@ TwoPhaseErrors settle(typename Solver::Options o, double width, double sand, dou
                       std::size_t steps = 0, double fixed_dt = 0) {
     typename Solver::state_type state;
     const double dx = o.sph.dx, depth = sand + water;
+    const double rho_s = o.rheology.rho0(1);  // the sand's density, as the phase list gives it
     using K = typename Solver::kernel_type;
     constexpr bool incompressible = is_incompressible<Solver>;
     auto mass_of = [&](double rho0) { return incompressible ? shoal::lattice_mass<K>(dx, o.sph.h(), rho0) : 0.0; };
@@ -96,11 +97,11 @@ TwoPhaseErrors settle(typename Solver::Options o, double width, double sand, dou
 }
 
 template <class Solver>
-typename Solver::Options water_over_sand(double dx, double mu0_factor = 1000) {
+typename Solver::Options water_over_sand(double dx, double mu0_factor = 1000, double sand_density = rho_s) {
     typename Solver::Options o;
     o.sph.dx = dx;
     if constexpr (std::is_same_v<decltype(o.rheology), WaterSand>)  // (other pairs set their own laws)
-        o.rheology = WaterSand{{shoal::Newtonian{1e-3}, rho_w}, {shoal::Cross::paper(0.1, 250, mu0_factor), rho_s}};
+        o.rheology = WaterSand{{shoal::Newtonian{1e-3}, rho_w}, {shoal::Cross::paper(0.1, 250, mu0_factor), sand_density}};
     if constexpr (!is_incompressible<Solver>) {
         o.max_velocity = std::sqrt(2 * g * 0.4);
         o.alpha = 0.1;
@@ -194,4 +195,31 @@ TEST_CASE("Two-phase tank at the extremes (ISPH, implicit viscous step): Cross f
     // Stability only: the ISPH two-phase tank does not settle yet (see above); over these 10 s
     // the interface drifts (measured: sand top row 0.57 dx, 6 particles across, pressure off).
     CHECK(e.finite);
+}
+
+// Density ratio up to 1:3 (issue 7): the small tank with sand of 1500, 2000 and 3000 kg/m^3
+// under water, 2000 steps (WCSPH) and 200 steps (ISPH, ConsistentISPH). Stability, as in the
+// tests above: nothing non-finite, nothing across the interface, the sand's top row within dx/10.
+// Pressure accuracy is the 1 s test above (1:2); these short runs are not settled, and their
+// pressure error (printed) grows with the density jump: measured for WCSPH 2.0 %, 3.2 % and
+// 5.2 % of P_bottom at 1:1.5, 1:2 and 1:3, largest next to the interface.
+TEST_CASE("Two-phase tank at the extremes: density ratio up to 1:3", "[validation][two-phase][extremes]") {
+    using Wcsph = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, WaterSand>;
+    using Isph = shoal::ConsistentISPH<2, double, shoal::QuinticSpline, WaterSand>;
+    auto check_stable = [](const TwoPhaseErrors& e) {
+        CHECK(e.finite);
+        CHECK(e.crossed == 0);
+        CHECK(e.sand_top_shift < 0.1);
+    };
+    for (double sand_density : {1500.0, 2000.0, 3000.0}) {
+        char what[160];
+        std::snprintf(what, sizeof what, "WCSPH small two-phase tank, density ratio 1:%g", sand_density / rho_w);
+        const auto e = settle<Wcsph>(water_over_sand<Wcsph>(0.01, 1000, sand_density), 0.1, 0.05, 0.05, 0, 2000);
+        print(what, e);
+        check_stable(e);
+        std::snprintf(what, sizeof what, "ISPH small two-phase tank, density ratio 1:%g", sand_density / rho_w);
+        const auto i = settle<Isph>(water_over_sand<Isph>(0.01, 1000, sand_density), 0.1, 0.05, 0.05, 0, 200);
+        print(what, i);
+        check_stable(i);
+    }
 }

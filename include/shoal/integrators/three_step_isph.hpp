@@ -199,7 +199,7 @@ public:
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         const auto pressure_start = std::chrono::steady_clock::now();
-        solve_pressure(p, S_dt);
+        solve_pressure(p, S_dt, state.step + 1, state.time);
         last_solve_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressure_start).count();
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid_[i]) return;
@@ -378,7 +378,8 @@ private:
             surface[i] = is_fluid_[i] && options_.free_surface.template is_surface<Dim>(rho[i] / rho0_[i], divergence_[i]);
     }
 
-    void solve_pressure(particles_type& p, Scalar dt) {
+    // `step` and `time` (the step's number and start) only name the failure in the message.
+    void solve_pressure(particles_type& p, Scalar dt, std::size_t step, double time) {
         const std::size_t n = p.size();
         const auto m = p[field::mass];
         const auto v = p[field::velocity];
@@ -509,10 +510,18 @@ private:
             const int previous_iterations = round == 0 ? 0 : last_solve_.iterations;
             last_solve_ = options_.pressure.template solve<Scalar>(nu, row, b, x);
             last_solve_.iterations += previous_iterations;
-            if (!last_solve_.converged)
-                throw numerical_failure("shoal: the pressure Poisson equation did not converge: " +
-                                        std::to_string(last_solve_.iterations) + " iterations, relative residual " +
-                                        detail::to_text(last_solve_.residual) + " (" + std::to_string(nu) + " unknowns)");
+            if (!last_solve_.converged) {
+                std::string worst;
+                if (last_solve_.worst_unknown >= 0) {
+                    const std::size_t i = particle_of_[static_cast<std::size_t>(last_solve_.worst_unknown)];
+                    worst = "; largest residual at particle " + std::to_string(i) + " (" + (is_fluid_[i] ? "fluid" : "wall") +
+                            ") at " + Domain<Dim, Scalar>::format(p[field::position][i]);
+                }
+                throw numerical_failure("shoal: the pressure Poisson equation did not converge in step " + std::to_string(step) +
+                                        " from t = " + detail::to_text(time) + " s: " + std::to_string(last_solve_.iterations) +
+                                        " iterations, relative residual " + detail::to_text(last_solve_.residual) + " (" +
+                                        std::to_string(nu) + " unknowns)" + worst);
+            }
             bool released = false;
             for (std::size_t k = 0; k < nu; ++k) {
                 const std::size_t i = particle_of_[k];

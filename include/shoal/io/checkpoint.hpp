@@ -19,11 +19,13 @@
 /// continues bit-identically.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -58,9 +60,9 @@ inline constexpr char checkpoint_magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', 
 inline constexpr std::uint32_t endianness_tag = 0x01020304;
 
 /// FNV-1a, 64 bit.
-inline std::uint64_t fnv1a(const std::vector<char>& bytes, std::size_t count) {
+inline std::uint64_t fnv1a(std::span<const char> bytes) {
     std::uint64_t h = 1469598103934665603ULL;
-    for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t k = 0; k < bytes.size(); ++k) {
         h ^= static_cast<unsigned char>(bytes[k]);
         h *= 1099511628211ULL;
     }
@@ -91,7 +93,7 @@ private:
 
 class ByteReader {
 public:
-    ByteReader(const std::vector<char>& bytes, std::size_t end, std::string file) : bytes_(bytes), end_(end), file_(std::move(file)) {}
+    ByteReader(std::span<const char> bytes, std::size_t end, std::string file) : bytes_(bytes), end_(end), file_(std::move(file)) {}
     template <class T>
     T get(const char* what) {
         T value;
@@ -100,6 +102,7 @@ public:
     }
     void get_bytes(void* out, std::size_t n, const char* what) {
         if (n > end_ - pos_) fail(std::string("truncated while reading ") + what);
+        if (n == 0) return;  // an empty field's data() may be null, which memcpy must not get
         std::memcpy(out, bytes_.data() + pos_, n);
         pos_ += n;
     }
@@ -114,7 +117,7 @@ public:
     [[noreturn]] void fail(const std::string& why) const { throw checkpoint_error("shoal: checkpoint '" + file_ + "': " + why); }
 
 private:
-    const std::vector<char>& bytes_;
+    std::span<const char> bytes_;
     std::size_t end_, pos_ = 0;
     std::string file_;
 };
@@ -151,6 +154,12 @@ void read_field(ByteReader& r, P& particles) {
     r.get_bytes(values.data(), values.size() * sizeof(T), ("field '" + name + "'").c_str());
 }
 
+/// Bytes one particle takes in a checkpoint (its values, without the field headers).
+template <class P, class... Fields>
+constexpr std::size_t bytes_per_particle(FieldList<Fields...>) {
+    return (sizeof(typename P::template value_t<Fields>) + ... + 0);
+}
+
 template <class P, class... Fields>
 void write_fields(ByteWriter& w, const P& particles, FieldList<Fields...>) {
     w.put(static_cast<std::uint32_t>(sizeof...(Fields)));
@@ -182,26 +191,23 @@ void write_checkpoint(const std::filesystem::path& path, const State& state, std
     w.put(static_cast<double>(state.time));
     w.put(static_cast<std::uint64_t>(state.step));
     detail::write_fields(w, state.particles, typename P::fields{});
-    const std::uint64_t sum = detail::fnv1a(w.bytes(), w.bytes().size());
+    const std::uint64_t sum = detail::fnv1a(w.bytes());
     w.put(sum);
     write_file_atomically(path, [&](std::ostream& out) { out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size())); });
 }
 
-/// \brief Replaces `state` by the checkpoint in `path`, after checking its checksum, format
-/// version, byte order, dimension, scalar type, policy signature and layout. Throws
-/// checkpoint_error (and leaves `state` untouched) when any of them does not match.
+/// \brief Replaces `state` by the checkpoint held in `bytes` (`origin` names it in messages),
+/// after checking its checksum, format version, byte order, dimension, scalar type, policy
+/// signature, layout and time. Throws checkpoint_error (and leaves `state` untouched) when any of
+/// them does not match. Any byte string is safe to pass (the fuzz target tests/fuzz feeds it).
 template <class State>
-void read_checkpoint(const std::filesystem::path& path, State& state, std::string_view signature) {
+void read_checkpoint(std::span<const char> bytes, const std::string& origin, State& state, std::string_view signature) {
     using P = decltype(state.particles);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw checkpoint_error("shoal: cannot open checkpoint '" + path.string() + "'");
-    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string file = path.string();
     constexpr std::size_t sum_bytes = sizeof(std::uint64_t);
     if (bytes.size() < sizeof detail::checkpoint_magic + sum_bytes ||
         std::memcmp(bytes.data(), detail::checkpoint_magic, sizeof detail::checkpoint_magic) != 0)
-        throw checkpoint_error("shoal: checkpoint '" + file + "': not a shoal checkpoint (no SHOALCKP header)");
-    detail::ByteReader r(bytes, bytes.size() - sum_bytes, file);
+        throw checkpoint_error("shoal: checkpoint '" + origin + "': not a shoal checkpoint (no SHOALCKP header)");
+    detail::ByteReader r(bytes, bytes.size() - sum_bytes, origin);
     char magic[8];
     r.get_bytes(magic, sizeof magic, "the header");
     const auto version = r.get<std::uint32_t>("the format version");
@@ -210,7 +216,7 @@ void read_checkpoint(const std::filesystem::path& path, State& state, std::strin
     if (r.get<std::uint32_t>("the byte order") != detail::endianness_tag) r.fail("written with another byte order");
     std::uint64_t stored_sum;
     std::memcpy(&stored_sum, bytes.data() + bytes.size() - sum_bytes, sum_bytes);
-    if (detail::fnv1a(bytes, bytes.size() - sum_bytes) != stored_sum) r.fail("checksum mismatch (truncated or corrupted)");
+    if (detail::fnv1a(bytes.first(bytes.size() - sum_bytes)) != stored_sum) r.fail("checksum mismatch (truncated or corrupted)");
     const auto dim = r.get<std::uint32_t>("the dimension");
     if (dim != static_cast<std::uint32_t>(P::dim))
         r.fail("dimension " + std::to_string(dim) + ", this solver is " + std::to_string(P::dim) + "D");
@@ -222,16 +228,27 @@ void read_checkpoint(const std::filesystem::path& path, State& state, std::strin
     if (stored_signature != signature)
         r.fail("written by another solver composition ('" + stored_signature + "'), this run is '" + std::string(signature) + "'");
     const auto count = r.get<std::uint64_t>("the particle count");
-    if (count > bytes.size() / sizeof(typename P::vec_type))  // every particle stores at least its position
+    constexpr std::size_t per_particle = detail::bytes_per_particle<P>(typename P::fields{});
+    if (count > bytes.size() / per_particle)  // checked before anything is allocated
         r.fail("particle count " + std::to_string(count) + " does not fit in " + std::to_string(bytes.size()) + " bytes");
-    P particles(static_cast<std::size_t>(count));
     const auto time = r.get<double>("the time");
+    if (!std::isfinite(time)) r.fail("the time is " + detail::to_text(time) + ", not a finite number");
     const auto step = r.get<std::uint64_t>("the step");
+    P particles(static_cast<std::size_t>(count));
     detail::read_fields(r, particles, typename P::fields{});
     if (!r.at_end()) r.fail("unexpected bytes after the last field");
     state.particles = std::move(particles);
     state.time = time;
     state.step = static_cast<std::size_t>(step);
+}
+
+/// \brief Replaces `state` by the checkpoint in the file `path` (see the overload above).
+template <class State>
+void read_checkpoint(const std::filesystem::path& path, State& state, std::string_view signature) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw checkpoint_error("shoal: cannot open checkpoint '" + path.string() + "'");
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    read_checkpoint(std::span<const char>(bytes), path.string(), state, signature);
 }
 
 /// \brief For drivers: reads the checkpoint a `--restart FILE` option names into `state` and

@@ -54,7 +54,8 @@ public:
         add(name, help + " (default " + std::to_string(target) + ", range [" + std::to_string(lo) + ", " + std::to_string(hi) + "])",
             [name, &target, lo, hi](std::string_view text) {
                 const double v = parse_number(name, text);
-                if (v != static_cast<double>(static_cast<long long>(v)) || v < lo || v > hi)
+                // The range first: casting a double outside int's range is undefined behaviour.
+                if (!(v >= lo && v <= hi) || v != std::trunc(v))
                     throw invalid_argument("option --" + name + ": " + std::string(text) + " is not an integer in [" +
                                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
                 target = static_cast<int>(v);
@@ -144,6 +145,27 @@ private:
     std::map<std::string, bool*> flags_;
     std::vector<std::string> help_;
 };
+
+/// \brief Parses a comma-separated list of numbers given to option `--option`, each in [lo, hi]
+/// (or (lo, hi) when `open`); `what` says what a value is, for the message, e.g. "position, m
+/// from the wave-maker". Throws `invalid_argument` naming the option and the bad item.
+inline std::vector<double> parse_number_list(std::string_view option, const std::string& text, double lo, double hi, bool open,
+                                             std::string_view what) {
+    std::vector<double> values;
+    std::stringstream in(text + (text.empty() || text.back() != ',' ? "" : ","));  // "2," has an empty last item
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(item.c_str(), &end);
+        const bool inside = open ? (v > lo && v < hi) : (v >= lo && v <= hi);
+        if (item.empty() || *end != '\0' || errno == ERANGE || !inside)
+            throw invalid_argument("option --" + std::string(option) + ": '" + item + "' is not a " + std::string(what) + " in " +
+                                   (open ? "(" : "[") + detail::to_text(lo) + ", " + detail::to_text(hi) + (open ? ")" : "]"));
+        values.push_back(v);
+    }
+    return values;
+}
 
 /// \brief Runs a driver body and maps shoal's exceptions to the drivers' exit codes: 2 for bad
 /// input (`invalid_argument`, the run never started), 128 + the signal number for a run stopped

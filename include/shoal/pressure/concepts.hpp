@@ -9,6 +9,7 @@
 /// An assembling solver builds a sparse matrix from the visitor; a matrix-free one calls it
 /// during its sweeps.
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 
@@ -22,6 +23,23 @@ struct SolveReport {
     std::size_t unknowns = 0;
     bool refactorised = false;  ///< IncompleteLUT: the cheap factor failed and the near-exact one was used
     double seconds = 0.0;     ///< wall time of the pressure step (assembly + solve), set by the ISPH solver
+    std::ptrdiff_t worst_unknown = -1;  ///< not converged: the unknown with the largest |b - A p| (or a non-finite one); else -1
 };
+
+/// \brief The index of the largest |r_k|, or of the first non-finite r_k (-1 for an empty r).
+template <class Vector>
+std::ptrdiff_t worst_entry(const Vector& r) {
+    std::ptrdiff_t worst = -1;
+    double largest = -1;
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(r.size()); ++k) {
+        const double a = std::abs(static_cast<double>(r[k]));
+        if (!std::isfinite(a)) return k;
+        if (a > largest) {
+            largest = a;
+            worst = k;
+        }
+    }
+    return worst;
+}
 
 }  // namespace shoal

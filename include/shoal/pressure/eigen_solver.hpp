@@ -129,13 +129,16 @@ private:
         if (solver.info() != Eigen::Success) {
             report.converged = false;
             report.residual = 1.0;
+            report.worst_unknown = worst_entry(b);
             return;
         }
         x = solver.solveWithGuess(b, x);
         report.iterations = static_cast<int>(solver.iterations());
         const S bnorm = b.norm();
-        report.residual = bnorm > S(0) ? static_cast<double>((b - A * x).norm() / bnorm) : 0.0;
+        const Eigen::Matrix<S, Eigen::Dynamic, 1> r = b - A * x;
+        report.residual = bnorm > S(0) ? static_cast<double>(r.norm() / bnorm) : 0.0;
         report.converged = solver.info() == Eigen::Success && report.residual <= 10 * tolerance && x.allFinite();
+        report.worst_unknown = report.converged ? -1 : worst_entry(r);
     }
 };
 

@@ -54,6 +54,7 @@ struct JacobiRelaxation {
         const S bnorm = b.norm();
         report.residual = bnorm > S(0) ? static_cast<double>(residual.norm() / bnorm) : 0.0;  // before the last sweep
         report.converged = x.allFinite();
+        if (!report.converged) report.worst_unknown = worst_entry(x);
         return report;
     }
 };

@@ -60,6 +60,33 @@ Domain<2, typename P::scalar_type> build_dam_break(P& particles, const DamBreakG
     return Domain<2, S>{V(-margin, -margin), V(S(g.tank_length) + margin, S(2 * g.tank_height)), {Boundary::closed, Boundary::closed}};
 }
 
+/// \brief Sets the solver options the dam break needs: the spacing dx and, for a weakly
+/// compressible solver, the velocity scale 2 sqrt(g H) of the surge front (the shallow-water
+/// dam-break front speed, Ritter 1892; it sets c0 = 10x that) and Monaghan's artificial
+/// viscosity `alpha`.
+template <class Options>
+void configure_dam_break(Options& o, double dx, const DamBreakGeometry& g = {}, double alpha = 0.1) {
+    o.sph.dx = static_cast<decltype(o.sph.dx)>(dx);
+    if constexpr (requires { o.max_velocity; }) {
+        o.max_velocity = 2 * std::sqrt(static_cast<double>(o.sph.gravity.norm()) * g.column_height);
+        o.alpha = alpha;
+    }
+}
+
+/// \brief The dam break ready to run: builds the column and the tank's walls (as many layers as
+/// the solver's kernel needs) into `state`, and returns the solver on the tank's closed domain,
+/// with a hydrostatic start for a solver that has one (WCSPH).
+template <class Solver>
+Solver make_dam_break(typename Solver::state_type& state, const typename Solver::Options& o, const DamBreakGeometry& g = {}) {
+    const double dx = static_cast<double>(o.sph.dx);
+    const auto domain = build_dam_break(state.particles, g, dx, static_cast<double>(o.sph.rho0),
+                                        wall_layers_for<typename Solver::kernel_type>(static_cast<double>(o.sph.h_over_dx)));
+    Solver solver(o, domain);
+    using S = decltype(o.sph.dx);
+    if constexpr (requires { solver.set_hydrostatic(state, S(1)); }) solver.set_hydrostatic(state, static_cast<S>(g.column_height));
+    return solver;
+}
+
 /// \brief Surge-front position (from the upstream wall) and residual column height (at the
 /// upstream wall), both to the particles' outer edge (+ dx/2), as Martin & Moyce measured them.
 struct DamBreakFront {

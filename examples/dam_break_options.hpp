@@ -1,0 +1,66 @@
+#pragma once
+// The dam_break driver's options: declared, parsed and checked here, so the driver
+// (examples/dam_break.cpp) and the option fuzzer (tests/fuzz/fuzz_driver_options.cpp) share them.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <shoal/io/cli.hpp>
+#include <shoal/scenes/dam_break.hpp>
+
+#ifndef SHOAL_VALIDATION_DATA_DIR
+#define SHOAL_VALIDATION_DATA_DIR "../shared/data/validation"
+#endif
+
+namespace dam_break {
+
+struct Options {
+    std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
+    std::string restart;
+    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1, checkpoint_every = 0;
+    std::optional<double> dt;
+    shoal::DamBreakGeometry geometry{};
+    int threads = 0;
+    std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
+    double alpha = 0.02;        // WCSPH artificial viscosity
+};
+
+inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
+    return shoal::parse_number_list("probe-heights", text, 0.0, tank_height, false, "height (m)");
+}
+
+// Reads the command line into `opt`. Returns false when --help was asked; throws
+// shoal::invalid_argument naming a bad option.
+inline bool parse(int argc, const char* const* argv, Options& opt) {
+    shoal::CommandLine cli("dam_break", "2D dam break (Martin & Moyce 1952 geometry by default: column a x 2a).");
+    cli.choice("solver", opt.solver, "time integration scheme", {"isph", "wcsph"})
+        .choice("ppe-operator", opt.ppe_operator,
+                "ISPH pressure operator: consistent (div of the pressure gradient) or morris (the paper's, P = 0 on the flagged surface)",
+                {"consistent", "morris"})
+        .choice("kernel", opt.kernel, "smoothing kernel", {"cubic", "wendland-c2", "wendland-c4", "quintic"})
+        .number("dx", opt.dx, "particle spacing, m", 1e-4, 1.0)
+        .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e4)
+        .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive)", 1e-9, 1.0)
+        .number("column-width", opt.geometry.column_width, "water column width a, m", 1e-3, 1e3)
+        .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
+        .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)
+        .number("tank-height", opt.geometry.tank_height, "tank height, m", 1e-3, 1e3)
+        .number("output-every", opt.output_every, "seconds between front.csv rows", 1e-6, 1e4)
+        .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
+        .text("out", opt.out, "output folder")
+        .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
+        .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
+        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e4)
+        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
+    return cli.parse(argc, argv);
+}
+
+// Every check that needs no particles, before anything is built or written.
+inline void check_options(const Options& opt) {
+    opt.geometry.validate();
+    parse_heights(opt.probe_heights, opt.geometry.tank_height);
+}
+
+}  // namespace dam_break
