@@ -77,13 +77,16 @@ void set_hydrostatic(Solver& solver, typename Solver::state_type& state) {
 }
 
 // range(0): resolution (2D: a/dx; 3D: particles across the 0.5 m base), range(1): threads.
-template <class Solver>
+// RefactorEvery > 1: ISPH reuses its incomplete factorisation for that many solves
+// (EigenBiCGSTAB::refactor_every).
+template <class Solver, int RefactorEvery = 1>
 void BM_DamBreakStep(benchmark::State& bench) {
     const double dx = (Solver::dim == 2 ? column_width : 0.5) / static_cast<double>(bench.range(0));
     const int threads = static_cast<int>(bench.range(1));
     const int previous_threads = shoal::max_threads();
     shoal::set_threads(threads);
     auto o = options_for<Solver>(dx);
+    if constexpr (RefactorEvery > 1) o.pressure.refactor_every = RefactorEvery;
     typename Solver::state_type state;
     build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
     Solver solver(o);
@@ -147,6 +150,7 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, float>)->Apply(resolutions_2d
 BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({50, 2})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>, 10)->Name("ReusedFactor10/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<3, double>)->Apply(resolution_3d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<3, double>)->Apply(resolution_3d);
 

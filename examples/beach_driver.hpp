@@ -29,7 +29,7 @@ struct Options {
     double wave_amplitude = 1.0, wave_period = 1.0;  // wave-maker velocity u(t) = A sin(2 pi t / T)
     double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1, checkpoint_every = 0;
     std::optional<double> dt;
-    int threads = 0;
+    int threads = 0, ppe_refactor_every = 1;
     bool quick = false, no_pictures = false;
 };
 
@@ -88,6 +88,7 @@ void configure(typename Solver::Options& o, const Options& opt) {
         o.max_velocity = std::max(2.5, 2.5 * std::abs(opt.wave_amplitude));
         o.alpha = opt.alpha;
     }
+    if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
 }
 
 template <class Solver>
@@ -191,6 +192,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .text("gauges", opt.gauges, "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .integer("ppe-refactor-every", opt.ppe_refactor_every,
+                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
         .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e5)
         .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)")
         .text("out", opt.out, "output folder")

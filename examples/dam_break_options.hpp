@@ -21,6 +21,7 @@ struct Options {
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
     int threads = 0;
+    int ppe_refactor_every = 1;  // ISPH: pressure solves one incomplete factorisation serves
     std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
     double alpha = 0.02;        // WCSPH artificial viscosity
 };
@@ -52,6 +53,8 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
+        .integer("ppe-refactor-every", opt.ppe_refactor_every,
+                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
         .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e4)
         .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
     return cli.parse(argc, argv);

@@ -30,6 +30,8 @@ cases = [  # (arguments, text the message must contain)
     (["--threads", "-1"], "--threads"),
     (["--threads", "1.5"], "--threads"),
     (["--output-every", "-1"], "--output-every"),
+    (["--ppe-refactor-every", "0"], "--ppe-refactor-every"),
+    (["--ppe-refactor-every", "2.5"], "--ppe-refactor-every"),
     (["--colum-width", "1"], "--colum-width"),    # a typo
     (["stray"], "stray"),
 ]

@@ -3,11 +3,13 @@
 // report, moving-wall kinematics and the refusal of a fixed dt above the stability limits.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
 #include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
 
 using Catch::Matchers::Contains;
@@ -160,4 +162,46 @@ TEST_CASE("ISPH with the consistent Laplacian: one projection from rest is hydro
                 consistent.pressure, consistent.speed, paper.pressure, paper.speed);
     CHECK(consistent.pressure < 1e-2);
     CHECK(consistent.speed < 1e-3);
+}
+
+// Reusing the incomplete factorisation (EigenBiCGSTAB::refactor_every): ConsistentISPH on a small
+// dam break, 40 steps at a fixed dt with a fresh ILUT every step and with one every 10 solves.
+// The pressures are converged to the same tolerance (1e-6), so the two runs may differ only at
+// that level: positions within 1e-5 dx, pressures within 1e-4 rho g H.
+TEST_CASE("ISPH: a reused incomplete factorisation gives the same flow to the solver's tolerance", "[isph][pressure]") {
+    using Solver = shoal::ConsistentISPH<2>;
+    const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
+    struct Run {
+        Solver::state_type state;
+        int iterations = 0, factorisations = 0;
+    };
+    auto run = [&](int refactor_every) {
+        Solver::Options o;
+        shoal::configure_dam_break(o, 0.025, tank);
+        o.pressure.refactor_every = refactor_every;
+        Run r;
+        auto solver = shoal::make_dam_break<Solver>(r.state, o, tank);
+        for (int k = 0; k < 40; ++k) {
+            solver.step(r.state, 2e-3);
+            r.iterations += solver.last_solve().iterations;
+            r.factorisations += solver.last_solve().factorised;
+        }
+        return r;
+    };
+    const Run fresh = run(1), reused = run(10);
+    const auto& a = fresh.state.particles;
+    const auto& b = reused.state.particles;
+    REQUIRE(a.size() == b.size());
+    double dx_max = 0, dp_max = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        dx_max = std::max(dx_max, (a[shoal::field::position][i] - b[shoal::field::position][i]).norm() / 0.025);
+        dp_max = std::max(dp_max, std::abs(a[shoal::field::pressure][i] - b[shoal::field::pressure][i]) / (1000 * 9.81 * 0.5));
+    }
+    std::printf("ILUT every solve: %d factorisations, %d BiCGSTAB iterations; every 10th: %d factorisations, %d iterations; "
+                "largest difference after 40 steps: position %.2e dx (tol 1e-5), pressure %.2e rho g H (tol 1e-4)\n",
+                fresh.factorisations, fresh.iterations, reused.factorisations, reused.iterations, dx_max, dp_max);
+    CHECK(fresh.factorisations == 40);
+    CHECK(reused.factorisations < 40);
+    CHECK(dx_max < 1e-5);
+    CHECK(dp_max < 1e-4);
 }

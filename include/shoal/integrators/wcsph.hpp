@@ -61,6 +61,9 @@ public:
     static constexpr int dim = Dim;
     static constexpr const char* name = "wcsph";
     static constexpr bool multiphase = phase_count_v<Rheology> > 1;
+    /// A Newtonian scene with Morris's viscous term adds it inside the pressure pair loop (one
+    /// pass over the pairs instead of two; the viscous policy's `pair_term`).
+    static constexpr bool fused_viscosity = Rheology::is_newtonian && requires { requires Viscous::has_pair_term; };
 
     struct Options {
         SphParameters<Dim, Scalar> sph{};
@@ -219,6 +222,9 @@ public:
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
         inverse_gamma_ = static_cast<Scalar>(1.0 / options_.gamma);
+        phase_mu_.resize(phase_count_v<Rheology>);
+        for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k)
+            phase_mu_[k] = static_cast<Scalar>(PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.viscosity(static_cast<std::uint8_t>(k), Scalar(0)));
         phase_rho0_.resize(phase_count_v<Rheology>);
         phase_rho0_over_stiffness_.resize(phase_count_v<Rheology>);
         for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k) {
@@ -283,6 +289,8 @@ private:
         const Scalar eta_sq = options_.sph.eta_sq_factor * h * h;
         const auto alpha = static_cast<Scalar>(options_.alpha), delta = static_cast<Scalar>(options_.delta);
         const vec_type g = options_.sph.gravity;
+        const bool no_slip = options_.sph.wall_slip == WallSlip::no_slip;
+        const bool viscous = options_.rheology.max_viscosity() > 0;
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid_[i]) {
                 a[i] = vec_type::Zero();
@@ -292,8 +300,18 @@ private:
             vec_type acc = g;
             Scalar rate = 0;
             const Scalar pi = P[i] / (rho[i] * rho[i]);
+            [[maybe_unused]] const Scalar mu_i = fused_viscosity ? phase_mu_[phase_[i]] : Scalar(0);
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& gw) {
                 const vec_type vij = v[i] - v[j];
+                if constexpr (fused_viscosity) {
+                    // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
+                    if (viscous && (is_fluid_[j] || no_slip)) {
+                        const Scalar mu_sum = is_fluid_[j] ? interphase_viscosity_sum(mu_i, phase_mu_[phase_[j]], !multiphase || phase_[i] == phase_[j])
+                                                           : mu_i + mu_i;
+                        const vec_type vij_viscous = is_fluid_[j] ? vij : vec_type(v[i] - walls_.ghost_velocity[j]);
+                        acc += Viscous::pair_term(m[j], mu_sum, rho[i], rho[j], rij, r, gw, eta_sq, vij_viscous);
+                    }
+                }
                 // One phase: m_j v_ij.grad W; several: rho_i (m_j/rho_j) v_ij.grad W (volume form).
                 rate += (multiphase ? rho[i] / rho[j] : Scalar(1)) * m[j] * vij.dot(gw);
                 if (delta > 0 && is_fluid_[j] && (!multiphase || phase_[i] == phase_[j])) {
@@ -310,11 +328,11 @@ private:
             a[i] = acc;
             drho[i] = rate;
         });
+        if constexpr (fused_viscosity) return;
         // Physical viscosity (walls give ghost velocities for no-slip).
-        const bool no_slip = options_.sph.wall_slip == WallSlip::no_slip;
         for (std::size_t i = 0; i < n; ++i) viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
         const auto& rheology = options_.rheology;
-        if (rheology.max_viscosity() > 0) {
+        if (viscous) {
             const PhaseTable<Rheology> table{rheology, options_.sph.rho0};
             auto mu_of = [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase_[i], gamma_dot); };
             auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
@@ -348,6 +366,7 @@ private:
     std::vector<unsigned char> is_fluid_;
     std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
     std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_;  ///< per phase: rho0, rho0 / B
+    std::vector<Scalar> phase_mu_;                                ///< per phase: viscosity (Newtonian laws)
     Scalar inverse_gamma_ = 0;                                    ///< 1 / gamma, for the pair loop
     std::vector<vec_type> viscous_velocity_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;

@@ -72,7 +72,17 @@ template <class Correction = KernelGradientCorrection>
 struct BasicMorrisViscosity {
     static constexpr const char* name = "morris";
     static constexpr bool implicit = false;
+    /// With a Newtonian law the term is one pair sum with constant viscosities, which a solver
+    /// may add inside its own pair loop (`pair_term`) instead of calling `add` (WCSPH does).
+    static constexpr bool has_pair_term = true;
     Correction correction{};
+
+    /// \brief Morris's term of one pair, \f$ c_{ij} (v_i - v_j) \f$ (see detail::morris_coefficient).
+    template <class S, int Dim>
+    [[nodiscard]] static Vec<S, Dim> pair_term(S m_j, S mu_sum, S rho_i, S rho_j, const Vec<S, Dim>& rij, S r,
+                                              const Vec<S, Dim>& g, S eta_sq, const Vec<S, Dim>& vij) {
+        return detail::morris_coefficient(m_j, mu_sum, rho_i, rho_j, rij, r, g, eta_sq) * vij;
+    }
 
     template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class PairSum, class TakesPart>
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,

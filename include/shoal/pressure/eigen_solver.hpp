@@ -22,6 +22,8 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cstddef>
+#include <memory>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -68,6 +70,14 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
 
 /// \brief Pressure solver: assemble, then Eigen's BiCGSTAB with preconditioner `Precond`.
 /// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT)
+///
+/// Reusing the preconditioner (`refactor_every` > 1): the particles move little in a step, so
+/// one step's incomplete factorisation still preconditions the next steps' matrices well; it
+/// is rebuilt every `refactor_every` solves, whenever the number of unknowns changes, and at
+/// once when a solve with an older factor does not converge. The pressure is converged to the
+/// same tolerance either way; only the iterates differ, so a run restarted from a checkpoint
+/// (which starts with a fresh factor) then agrees with the uninterrupted run to the solver's
+/// tolerance, not bit for bit. With the default 1 every solve factorises its own matrix.
 template <template <class...> class Precond = Eigen::DiagonalPreconditioner>
 struct EigenBiCGSTAB {
     static constexpr bool is_iterative_krylov = true;
@@ -78,12 +88,14 @@ struct EigenBiCGSTAB {
     /// fill_factor x (the matrix's mean non-zeros per row) entries.
     double drop_tolerance = 1e-4;
     int fill_factor = 5;
+    int refactor_every = 1;      ///< solves one preconditioner serves (see above)
 
     void validate() const {
         require_in_range("tolerance", tolerance, 1e-14, 0.5);
         if (max_iterations < 1) throw_invalid("max_iterations", max_iterations, "integer >= 1");
         require_in_range("drop_tolerance", drop_tolerance, 0.0, 1.0);
         if (fill_factor < 1) throw_invalid("fill_factor", fill_factor, "integer >= 1");
+        if (refactor_every < 1) throw_invalid("refactor_every", refactor_every, "integer >= 1");
     }
 
     template <class S, class RowVisitor>
@@ -95,12 +107,26 @@ struct EigenBiCGSTAB {
         Eigen::SparseMatrix<S, Eigen::RowMajor, int> A;
         assemble_csr<S>(n, row, A);
         const Eigen::Matrix<S, Eigen::Dynamic, 1> guess = x;
-        solve_assembled(A, b, x, drop_tolerance, fill_factor, report);
+        auto& cache = std::get<Factor<S>>(factors_);
+        const bool reused = cache.ready && cache.unknowns == n && cache.uses < refactor_every;
+        if (!reused) cache.build(A, drop_tolerance, fill_factor);
+        report.factorised = !reused;
+        iterate(A, b, x, cache, report);
+        if (!report.converged && reused) {  // an older factor failed: this step's own
+            const int stale_iterations = report.iterations;
+            x = guess;
+            cache.build(A, drop_tolerance, fill_factor);
+            report.factorised = true;
+            iterate(A, b, x, cache, report);
+            report.iterations += stale_iterations;
+        }
         if constexpr (has_thresholds) {
             if (!report.converged && (drop_tolerance > near_exact_drop || fill_factor < near_exact_fill)) {
                 const int cheap_iterations = report.iterations;
                 x = guess;
-                solve_assembled(A, b, x, near_exact_drop, near_exact_fill, report);
+                cache.build(A, near_exact_drop, near_exact_fill);
+                iterate(A, b, x, cache, report);
+                cache.ready = false;  // the next solve goes back to the cheap factor
                 report.iterations += cheap_iterations;
                 report.refactorised = true;
             }
@@ -109,37 +135,63 @@ struct EigenBiCGSTAB {
     }
 
 private:
+    // A cached preconditioner. Copying the policy (its options copied into another solver)
+    // copies the settings, not the factor: a copy starts without one.
     template <class S>
-    using Solver = Eigen::BiCGSTAB<Eigen::SparseMatrix<S, Eigen::RowMajor, int>, Precond<S>>;
-    static constexpr bool has_thresholds = requires(Solver<double> s) { s.preconditioner().setDroptol(1.0); };
+    struct Factor {
+        std::unique_ptr<Precond<S>> preconditioner;
+        std::size_t unknowns = 0;
+        int uses = 0;
+        bool ready = false;
+
+        Factor() = default;
+        Factor(const Factor&) {}
+        Factor& operator=(const Factor&) {
+            *this = Factor{};
+            return *this;
+        }
+        Factor(Factor&&) noexcept = default;
+        Factor& operator=(Factor&&) noexcept = default;
+        ~Factor() = default;
+
+        void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill) {
+            preconditioner = std::make_unique<Precond<S>>();
+            if constexpr (has_thresholds) {
+                preconditioner->setDroptol(static_cast<S>(drop));
+                preconditioner->setFillfactor(fill);
+            }
+            preconditioner->compute(A);
+            unknowns = static_cast<std::size_t>(A.rows());
+            uses = 0;
+            ready = preconditioner->info() == Eigen::Success;
+        }
+    };
+    static constexpr bool has_thresholds = requires(Precond<double> p) { p.setDroptol(1.0); };
     static constexpr double near_exact_drop = 1e-12;  // Eigen's own ILUT defaults
     static constexpr int near_exact_fill = 10;
 
     template <class S>
-    void solve_assembled(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, const Eigen::Matrix<S, Eigen::Dynamic, 1>& b,
-                         Eigen::Matrix<S, Eigen::Dynamic, 1>& x, double drop, int fill, SolveReport& report) const {
-        Solver<S> solver;
-        solver.setTolerance(static_cast<S>(tolerance));
-        solver.setMaxIterations(max_iterations);
-        if constexpr (has_thresholds) {
-            solver.preconditioner().setDroptol(static_cast<S>(drop));
-            solver.preconditioner().setFillfactor(fill);
-        }
-        solver.compute(A);
-        if (solver.info() != Eigen::Success) {
+    void iterate(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, const Eigen::Matrix<S, Eigen::Dynamic, 1>& b,
+                 Eigen::Matrix<S, Eigen::Dynamic, 1>& x, Factor<S>& factor, SolveReport& report) const {
+        if (!factor.ready) {
             report.converged = false;
             report.residual = 1.0;
             report.worst_unknown = worst_entry(b);
             return;
         }
-        x = solver.solveWithGuess(b, x);
-        report.iterations = static_cast<int>(solver.iterations());
+        ++factor.uses;
+        Eigen::Index iterations = max_iterations;
+        S estimate = static_cast<S>(tolerance);
+        Eigen::internal::bicgstab(A, b, x, *factor.preconditioner, iterations, estimate);
+        report.iterations = static_cast<int>(iterations);
         const S bnorm = b.norm();
         const Eigen::Matrix<S, Eigen::Dynamic, 1> r = b - A * x;
         report.residual = bnorm > S(0) ? static_cast<double>(r.norm() / bnorm) : 0.0;
-        report.converged = solver.info() == Eigen::Success && report.residual <= 10 * tolerance && x.allFinite();
+        report.converged = report.residual <= 10 * tolerance && x.allFinite();
         report.worst_unknown = report.converged ? -1 : worst_entry(r);
     }
+
+    std::tuple<Factor<float>, Factor<double>> factors_;
 };
 
 }  // namespace shoal
