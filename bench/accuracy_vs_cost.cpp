@@ -223,8 +223,7 @@ std::vector<Config> grid(bool reduced) {
             }
             {
                 Config c = base;
-                c.scalar = "float";
-                if (solver != "wcsph") c.ppe_tolerance = 1e-4;  // single precision stalls near 1e-5 (docs/accuracy/accuracy_vs_cost.md)
+                c.scalar = "float";  // ISPH solves its pressure system in double, to the same tolerance
                 out.push_back(c);
             }
             if (!reduced) {  // the paper's fixed dt, at the coarsest resolution (20,000-35,000 steps)

@@ -9,6 +9,8 @@
 //            fluid_particle_steps_per_s  fluid particles only
 //            ppe_iterations, ppe_share   ISPH: Krylov iterations per step, share of the step's
 //                                        wall time in the pressure step (assembly + solve)
+//            ppe_factorisations          ISPH: preconditioners built per step (1: every step;
+//                                        below 1 when a factor is reused, --ppe-refactor-every)
 // Wall time is real time (UseRealTime): OpenMP threads are not the benchmark's own threads.
 // Run: build/bench/bench_step [--benchmark_filter=...]   (docs/benchmarks.md has the figures)
 #include <benchmark/benchmark.h>
@@ -103,7 +105,7 @@ void BM_DamBreakStep(benchmark::State& bench) {
     std::size_t fluid = 0;
     for (std::size_t i = 0; i < state.particles.size(); ++i)
         fluid += state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid;
-    double ppe_iterations = 0, ppe_seconds = 0, wall_seconds = 0;
+    double ppe_iterations = 0, ppe_seconds = 0, wall_seconds = 0, factorisations = 0;
     for (auto _ : bench) {
         const auto start = std::chrono::steady_clock::now();
         try {
@@ -116,6 +118,7 @@ void BM_DamBreakStep(benchmark::State& bench) {
         if constexpr (requires { solver.last_solve(); }) {
             ppe_iterations += solver.last_solve().iterations;
             ppe_seconds += solver.last_solve().seconds;
+            factorisations += solver.last_solve().factorised;
         }
     }
     shoal::set_threads(previous_threads);
@@ -129,6 +132,7 @@ void BM_DamBreakStep(benchmark::State& bench) {
     if constexpr (requires { solver.last_solve(); }) {
         bench.counters["ppe_iterations"] = ppe_iterations / steps;
         bench.counters["ppe_share"] = wall_seconds > 0 ? ppe_seconds / wall_seconds : 0.0;
+        bench.counters["ppe_factorisations"] = factorisations / steps;
     }
 }
 

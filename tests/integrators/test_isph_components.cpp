@@ -205,3 +205,37 @@ TEST_CASE("ISPH: a reused incomplete factorisation gives the same flow to the so
     CHECK(dx_max < 1e-5);
     CHECK(dp_max < 1e-4);
 }
+
+TEST_CASE("ISPH in float: the pressure solve in double converges and follows the double run", "[isph][pressure]") {
+    const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
+    constexpr int steps = 40;
+    auto run = [&]<class Solver>(Solver*) {
+        typename Solver::Options o;
+        shoal::configure_dam_break(o, 0.025, tank);
+        typename Solver::state_type state;
+        auto solver = shoal::make_dam_break<Solver>(state, o, tank);
+        int iterations = 0;
+        for (int k = 0; k < steps; ++k) {
+            solver.step(state, 2e-3);  // throws numerical_failure if a PPE solve does not converge
+            iterations += solver.last_solve().iterations;
+        }
+        return std::pair{state, iterations};
+    };
+    const auto [exact, exact_iterations] = run(static_cast<shoal::ConsistentISPH<2, double>*>(nullptr));
+    const auto [single, single_iterations] = run(static_cast<shoal::ConsistentISPH<2, float>*>(nullptr));
+    const auto& a = exact.particles;
+    const auto& b = single.particles;
+    REQUIRE(a.size() == b.size());
+    double dx_max = 0, dp_max = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        dx_max = std::max(dx_max, (a[shoal::field::position][i] - b[shoal::field::position][i].cast<double>()).norm() / 0.025);
+        dp_max = std::max(dp_max, std::abs(a[shoal::field::pressure][i] - b[shoal::field::pressure][i]) / (1000 * 9.81 * 0.5));
+    }
+    // Tolerances: float round-off (6e-8 relative) amplified over 40 steps, far below the scheme's
+    // own error (the front is within a few percent of the experiment at best).
+    std::printf("float vs double ISPH, %d steps: BiCGSTAB iterations %d vs %d; largest difference: position %.2e dx (tol 1e-3), "
+                "pressure %.2e rho g H (tol 1e-3)\n",
+                steps, single_iterations, exact_iterations, dx_max, dp_max);
+    CHECK(dx_max < 1e-3);
+    CHECK(dp_max < 1e-3);
+}

@@ -89,7 +89,11 @@ public:
     using fields = FieldList<field::PositionOld, field::VelocityOld, field::FreeSurface>;
     using particles_type = ParticlesFor<Dim, Scalar, fields>;
     using state_type = State<particles_type>;
-    using vector_x = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    /// The pressure system is assembled and solved in double whatever Scalar is: in float,
+    /// BiCGSTAB stalls at a relative residual of 1e-5 to 1e-4 and the PPE fails on the dam break;
+    /// float particle data still halves the memory the particle loops stream.
+    using ppe_scalar = double;
+    using vector_x = Eigen::Matrix<ppe_scalar, Eigen::Dynamic, 1>;
     using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
     static constexpr int dim = Dim;
     static constexpr const char* name = "isph";
@@ -508,7 +512,7 @@ private:
                 }
             };
             const int previous_iterations = round == 0 ? 0 : last_solve_.iterations;
-            last_solve_ = options_.pressure.template solve<Scalar>(nu, row, b, x);
+            last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x);
             last_solve_.iterations += previous_iterations;
             if (!last_solve_.converged) {
                 std::string worst;
@@ -531,10 +535,10 @@ private:
                 }
             }
             if (!released || round == 3) break;
-            for (std::size_t k = 0; k < nu; ++k) P[particle_of_[k]] = x[static_cast<Eigen::Index>(k)];
+            for (std::size_t k = 0; k < nu; ++k) P[particle_of_[k]] = static_cast<Scalar>(x[static_cast<Eigen::Index>(k)]);
         }
         for (std::size_t i = 0; i < n; ++i)
-            P[i] = unknown_of_[i] >= 0 ? x[static_cast<Eigen::Index>(unknown_of_[i])] : Scalar(0);
+            P[i] = unknown_of_[i] >= 0 ? static_cast<Scalar>(x[static_cast<Eigen::Index>(unknown_of_[i])]) : Scalar(0);
     }
 
     // The Morris-Laplacian pair coefficient (times r_ij.grad W_ij < 0 it is positive): -8 m_j/(rho_i+rho_j)^2
