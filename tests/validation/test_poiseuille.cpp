@@ -13,6 +13,7 @@
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
+#include "shoal/kernels/wendland.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/channel.hpp"
 
@@ -83,4 +84,22 @@ TEST_CASE("ISPH Poiseuille flow matches the transient series", "[validation][isp
     }
     CHECK(errors[1].back() < 0.02);
     CHECK(errors[1].back() < errors[0].back());  // the error drops with resolution
+}
+
+// The closed channel has no free surface: the PPE is pinned and its source must integrate to
+// zero. With masses rho0 dx^2 the Wendland kernels' lattice sum at h/dx = 1.3 is 1 % above rho0,
+// and before the solver removed the source's mean that uniform compression drained into the
+// pinned particle (rho = 1200 within 45 steps; the runs that finished had 40 % and 960 % error).
+TEST_CASE("ISPH Poiseuille flow with the Wendland kernels: a closed channel's PPE source has zero mean",
+          "[validation][isph][poiseuille]") {
+    const std::vector<double> times = {0.2};
+    const double c2 = poiseuille_errors<shoal::ConsistentISPH<2, double, shoal::WendlandC2>>(20, times).back();
+    const double c4 = poiseuille_errors<shoal::ConsistentISPH<2, double, shoal::WendlandC4>>(20, times).back();
+    const double c2_wcsph = poiseuille_errors<shoal::WCSPH<2, double, shoal::WendlandC2>>(20, times).back();
+    const double c4_wcsph = poiseuille_errors<shoal::WCSPH<2, double, shoal::WendlandC4>>(20, times).back();
+    // Tolerance 5 %: the kernels' own error at 20 across and h/dx = 1.3, as WCSPH shows, is 2-3 %.
+    std::printf("ISPH Poiseuille, 20 across, t = 0.2 s: relative L2 error of u, Wendland C2 %.2e, C4 %.2e "
+                "(tolerance 5e-2; WCSPH with the same kernels %.2e, %.2e)\n", c2, c4, c2_wcsph, c4_wcsph);
+    CHECK(c2 < 0.05);
+    CHECK(c4 < 0.05);
 }

@@ -481,6 +481,12 @@ private:
                                                                  : walls_.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
             }
+            // Pinned (closed) systems: the Neumann problem has a solution only if the fluid's
+            // source integrates to zero; a uniform compression (masses that do not match the
+            // kernel's lattice sum, e.g. Wendland C2 at h/dx = 1.3: rho* = 1.0105 rho0) cannot
+            // be relieved in a closed box, and left in the source it drains into the pinned
+            // particle (rho 1200 within 45 steps). Its volume-weighted mean is removed.
+            if (pinned < nu) remove_mean_source(m, b, pinned);
             // Row k: fluid -> -(PPE Laplacian); wall -> P_w - sum_f (W_wf / sum W) P_f.
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
@@ -539,6 +545,22 @@ private:
         }
         for (std::size_t i = 0; i < n; ++i)
             P[i] = unknown_of_[i] >= 0 ? static_cast<Scalar>(x[static_cast<Eigen::Index>(unknown_of_[i])]) : Scalar(0);
+    }
+
+    // b_k -= sum_f V_f b_f / sum_f V_f over the fluid unknowns but the pinned one (V_f = m_f / rho*_f).
+    void remove_mean_source(std::span<const Scalar> m, vector_x& b, std::size_t pinned) const {
+        double volume = 0, integral = 0;
+        for (std::size_t k = 0; k < particle_of_.size(); ++k) {
+            const std::size_t i = particle_of_[k];
+            if (k == pinned || !is_fluid_[i]) continue;
+            const double V = static_cast<double>(m[i]) / static_cast<double>(rho_force_[i]);
+            volume += V;
+            integral += V * b[static_cast<Eigen::Index>(k)];
+        }
+        if (volume <= 0) return;
+        const double mean = integral / volume;
+        for (std::size_t k = 0; k < particle_of_.size(); ++k)
+            if (k != pinned && is_fluid_[particle_of_[k]]) b[static_cast<Eigen::Index>(k)] -= mean;
     }
 
     // The Morris-Laplacian pair coefficient (times r_ij.grad W_ij < 0 it is positive): -8 m_j/(rho_i+rho_j)^2
