@@ -222,13 +222,13 @@ public:
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
         inverse_gamma_ = static_cast<Scalar>(1.0 / options_.gamma);
+        const PhaseTable<Rheology> table{options_.rheology, options_.sph.rho0};
         phase_mu_.resize(phase_count_v<Rheology>);
-        for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k)
-            phase_mu_[k] = static_cast<Scalar>(PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.viscosity(static_cast<std::uint8_t>(k), Scalar(0)));
         phase_rho0_.resize(phase_count_v<Rheology>);
         phase_rho0_over_stiffness_.resize(phase_count_v<Rheology>);
         for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k) {
             const auto phase = static_cast<std::uint8_t>(k);
+            phase_mu_[k] = static_cast<Scalar>(table.viscosity(phase, Scalar(0)));
             phase_rho0_[k] = reference_density(phase);
             phase_rho0_over_stiffness_[k] = reference_density(phase) / stiffness(phase);
         }

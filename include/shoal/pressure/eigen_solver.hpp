@@ -108,26 +108,25 @@ struct EigenBiCGSTAB {
         assemble_csr<S>(n, row, A);
         const Eigen::Matrix<S, Eigen::Dynamic, 1> guess = x;
         auto& cache = std::get<Factor<S>>(factors_);
+        // Solves again from the guess with a factor of `A` built with (drop, fill); the report
+        // counts the failed attempt's iterations too.
+        auto retry = [&](double drop, int fill) {
+            const int failed_iterations = report.iterations;
+            x = guess;
+            cache.build(A, drop, fill);
+            report.factorised = true;
+            iterate(A, b, x, cache, report);
+            report.iterations += failed_iterations;
+        };
         const bool reused = cache.ready && cache.unknowns == n && cache.uses < refactor_every;
         if (!reused) cache.build(A, drop_tolerance, fill_factor);
         report.factorised = !reused;
         iterate(A, b, x, cache, report);
-        if (!report.converged && reused) {  // an older factor failed: this step's own
-            const int stale_iterations = report.iterations;
-            x = guess;
-            cache.build(A, drop_tolerance, fill_factor);
-            report.factorised = true;
-            iterate(A, b, x, cache, report);
-            report.iterations += stale_iterations;
-        }
+        if (!report.converged && reused) retry(drop_tolerance, fill_factor);  // an older factor failed: this step's own
         if constexpr (has_thresholds) {
             if (!report.converged && (drop_tolerance > near_exact_drop || fill_factor < near_exact_fill)) {
-                const int cheap_iterations = report.iterations;
-                x = guess;
-                cache.build(A, near_exact_drop, near_exact_fill);
-                iterate(A, b, x, cache, report);
+                retry(near_exact_drop, near_exact_fill);
                 cache.ready = false;  // the next solve goes back to the cheap factor
-                report.iterations += cheap_iterations;
                 report.refactorised = true;
             }
         }
