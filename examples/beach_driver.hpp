@@ -20,16 +20,17 @@
 #include <shoal/run.hpp>
 #include <shoal/scenes/beach_flume.hpp>
 
+#include "run_control_options.hpp"
+
 namespace beach {
 
-struct Options {
-    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", restart;
+struct Options : examples::RunControl {
+    std::string solver = "wcsph", out, gauges = "2,4,6,8,10";
     shoal::BeachGeometry geometry{};
     shoal::BeachMaterials materials{};
     double wave_amplitude = 1.0, wave_period = 1.0;  // wave-maker velocity u(t) = A sin(2 pi t / T)
-    double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1, checkpoint_every = 0;
+    double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1;
     std::optional<double> dt;
-    int threads = 0, ppe_refactor_every = 1;
     bool quick = false, no_pictures = false;
 };
 
@@ -190,12 +191,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .number("output-every", opt.output_every, "seconds between gauge, profile and metrics rows", 1e-6, 1e5)
         .number("vtu-every", opt.vtu_every, "seconds between particle snapshots (VTU and PNG)", 1e-6, 1e5)
         .text("gauges", opt.gauges, "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
-        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
-        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
-        .integer("ppe-refactor-every", opt.ppe_refactor_every,
-                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
-        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e5)
-        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)")
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0);
+    examples::declare_run_control(cli, opt, 1e5)
         .text("out", opt.out, "output folder")
         .flag("quick", opt.quick, "short coarse preset for CI and a first look: dx 0.08 m, t-end 3 s")
         .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots");

@@ -8,20 +8,19 @@
 #include <shoal/io/cli.hpp>
 #include <shoal/scenes/dam_break.hpp>
 
+#include "run_control_options.hpp"
+
 #ifndef SHOAL_VALIDATION_DATA_DIR
 #define SHOAL_VALIDATION_DATA_DIR "../shared/data/validation"
 #endif
 
 namespace dam_break {
 
-struct Options {
+struct Options : examples::RunControl {
     std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
-    std::string restart;
-    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1, checkpoint_every = 0;
+    double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
-    int threads = 0;
-    int ppe_refactor_every = 1;  // ISPH: pressure solves one incomplete factorisation serves
     std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
     double alpha = 0.02;        // WCSPH artificial viscosity
 };
@@ -51,12 +50,8 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .text("out", opt.out, "output folder")
         .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
-        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
-        .integer("threads", opt.threads, "OpenMP threads (0: all)", 0, 1024)
-        .integer("ppe-refactor-every", opt.ppe_refactor_every,
-                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
-        .number("checkpoint-every", opt.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)", 0.0, 1e4)
-        .text("restart", opt.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0);
+    examples::declare_run_control(cli, opt, 1e4);
     return cli.parse(argc, argv);
 }
 

@@ -16,6 +16,8 @@
 #include "shoal/rheology/bingham.hpp"
 #include "shoal/rheology/carreau.hpp"
 #include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/newtonian.hpp"
+#include "shoal/rheology/phases.hpp"
 #include "shoal/rheology/power_law.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/beach_flume.hpp"
@@ -28,6 +30,7 @@ using Catch::Matchers::Contains;
 using V = shoal::Vec<double, 2>;
 using W = shoal::WCSPH<2>;
 using I = shoal::ConsistentISPH<2>;
+using TwoPhaseISPH = shoal::ConsistentISPH<2, double, shoal::QuinticSpline, shoal::Phases<shoal::Newtonian, shoal::Cross>>;
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double inf = std::numeric_limits<double>::infinity();
 
@@ -86,6 +89,7 @@ std::vector<BadInput> rows() {
     add("ILUT drop_tolerance = -1", "'drop_tolerance'", [] { construct<I>([](auto& o) { o.pressure.drop_tolerance = -1; }); });
     add("ILUT fill_factor = 0", "'fill_factor'", [] { construct<I>([](auto& o) { o.pressure.fill_factor = 0; }); });
     add("free-surface beta = 0.2", "'beta'", [] { construct<I>([](auto& o) { o.free_surface.beta = 0.2; }); });
+    add("free-surface threshold = -1", "'threshold'", [] { construct<TwoPhaseISPH>([](auto& o) { o.free_surface.threshold = -1; }); });
     add("stabilised source relaxation = 2", "relaxation", [] { construct<I>([](auto& o) { o.source.relaxation = 2; }); });
     add("laplacian morris_blend = -1", "morris_blend", [] { construct<I>([](auto& o) { o.laplacian.morris_blend = -1; }); });
     add("ISPH viscosity mu = -1", "'mu'", [] { construct<I>([](auto& o) { o.rheology.mu = -1; }); });

@@ -133,13 +133,11 @@ TEST_CASE("Two-phase still tank, WCSPH: layered hydrostatic pressure, the interf
     check_still(e);
 }
 
-// Not met yet (docs/two_phase.md): after 1 s the interface holds (0.54 % pressure error next to
-// it, sand top row within 0.06 dx, nothing crosses), but the pressure next to the floor is noisy
-// (2.2 % of P_bottom, over the 2 % tolerance) and the water above the sand drifts at 8.8e-3
-// sqrt(gH); the one-phase tank of the same size stays at 8.5e-4. With equal densities the same
-// two-phase code reproduces the one-phase result, so the density jump itself seeds the motion.
-TEST_CASE("Two-phase still tank, ISPH: layered hydrostatic pressure, the interface stays (not met)",
-          "[validation][isph][two-phase][!mayfail]") {
+// ISPH (ConsistentISPH, quintic; docs/two_phase.md). Measured at 1 s: pressure error 0.36 % of
+// P_bottom, 0.17 % next to the interface, sand top row 0.013 dx, nothing across; the water just
+// above the sand still moves at up to 7.6e-3 sqrt(gH) (WCSPH 1.0e-3; not a criterion here).
+// Checked longer by hand: at 2 s 0.45 % / 0.18 %, at 3 s 0.79 % / 0.19 %, sand top 0.001 dx.
+TEST_CASE("Two-phase still tank, ISPH: layered hydrostatic pressure, the interface stays", "[validation][isph][two-phase]") {
     using Solver = shoal::ConsistentISPH<2, double, shoal::QuinticSpline, WaterSand>;
     const auto e = settle<Solver>(water_over_sand<Solver>(0.01), 0.2, 0.2, 0.2, 1.0);
     print("ISPH two-phase tank (0.2 m Cross sand, 2000 kg/m^3, under 0.2 m water, dx 0.01, 1 s)", e);
@@ -192,8 +190,9 @@ TEST_CASE("Two-phase tank at the extremes (ISPH, implicit viscous step): Cross f
     using Solver = shoal::ConsistentISPH<2, double, shoal::QuinticSpline, WaterSand, shoal::ImplicitMorrisViscosity>;
     const auto e = settle<Solver>(water_over_sand<Solver>(0.01, 1e5), 0.1, 0.05, 0.05, 0, 10000, 1e-3);
     print("ISPH (implicit viscous step) small two-phase tank, Cross factor 1e5, dt 1e-3 s", e);
-    // Stability only: the ISPH two-phase tank does not settle yet (see above); over these 10 s
-    // the interface drifts (measured: sand top row 0.57 dx, 6 particles across, pressure off).
+    // Stability only: with the implicit step at dt = 1e-3 s this tank does not settle; over these
+    // 10 s the interface drifts (measured: sand top row 0.9 dx, 12 particles across, pressure
+    // 34 % off; the implicit solve still diffuses the step's g dt against the walls).
     CHECK(e.finite);
 }
 

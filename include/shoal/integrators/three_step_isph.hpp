@@ -10,7 +10,8 @@
 ///
 /// Per step of size dt (Shao & Lo 2003, Adv. Water Resour. 26; the seed paper's eqs. 4-9):
 /// 1. \f$ V^* = V + g\,\Delta t \f$;
-/// 2. \f$ V^{**} = V^* + \Delta t\,(1/\rho)\nabla\cdot\tau \f$ (viscous policy);
+/// 2. \f$ V^{**} = V^* + \Delta t\,(1/\rho)\nabla\cdot\tau \f$ (viscous policy; explicit: tau from
+///    V(t), so the step's g dt does not shear against the walls; implicit: backward Euler);
 /// 3. move with V** (\f$ r^* = r + \Delta t V^{**} \f$), summation density rho*, flag the free
 ///    surface (P = 0 there), solve \f$ \nabla\cdot(\nabla P/\rho^*) = s_i \f$ (source policy) with the
 ///    Laplacian \f$ \sum_j \frac{8 m_j}{(\rho_i+\rho_j)^2}\frac{(P_i - P_j)\, r_{ij}\cdot\nabla_i W_{ij}}{r_{ij}^2+\eta^2} \f$,
@@ -30,6 +31,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -168,21 +170,24 @@ public:
             v_old[i] = v[i];
         }
 
-        // Step 1: V* = V + g dt (fluid).
+        // Steps 1 and 2: V* = V + g dt, V** = V* + dt (1/rho) div tau. The stress is taken from
+        // V(t), fluid and wall ghost velocities (no-slip) alike, not from V*: the step's g dt is
+        // uniform in the fluid, but against the walls' ghost velocities it is a shear of 2 g dt
+        // across the wall, and a viscous phase would hold itself up by it instead of by pressure
+        // (with the sand's 100 Pa s at its viscous dt limit, about 0.2 g on the rows next to the
+        // floor, whatever the resolution). The explicit step adds dt (g + (1/rho) div tau(V(t))).
+        // The implicit one solves (I - dt L) V** = V* with the same wall velocities, so it still
+        // diffuses the step's g dt against the walls (a lagged pressure gradient in its right-hand
+        // side was tried and not kept: docs/two_phase.md).
         hood_.update(x);
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
         for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
-        // Wall ghost velocities (no-slip) from V(t) for the implicit viscous step: from V* they
-        // would carry the step's g dt, which at a large dt biases even the steady state (a
-        // channel's wall row came out 35 % slow at dt = 0.01 s). The explicit step keeps V*.
-        if constexpr (Viscous::implicit) update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
+        if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
+        if constexpr (!Viscous::implicit) viscous_step(p, S_dt);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] += S_dt * options_.sph.gravity;
-
-        // Step 2: V** = V* + dt (1/rho) div tau, walls giving ghost velocities (no-slip).
-        if constexpr (!Viscous::implicit) update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
-        if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
-        viscous_step(p, S_dt);
+        if constexpr (Viscous::implicit) viscous_step(p, S_dt);
 
         // Step 3: move with V**, rho* by summation, free surface, PPE, pressure correction.
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/1);
@@ -205,14 +210,7 @@ public:
         const auto pressure_start = std::chrono::steady_clock::now();
         solve_pressure(p, S_dt, state.step + 1, state.time);
         last_solve_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressure_start).count();
-        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-            if (!is_fluid_[i]) return;
-            vec_type grad = vec_type::Zero();
-            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
-                grad += (grad_self_weight(m, i, j) * P[i] + grad_weight(m, i, j) * P[j]) * g;
-            });
-            accel_[i] = grad;
-        });
+        pressure_gradient(m, P, accel_);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] -= S_dt * accel_[i];
 
@@ -266,6 +264,19 @@ private:
         } else {
             return m[j] / (rho_force_[of] * rho_force_[of]);
         }
+    }
+    // out_i = G_i P = sum_j (grad_self_weight P_i + grad_weight P_j) grad W_ij for fluid i (the paper's
+    // eq. 7 without dt), densities rho_force_, at the neighbour lists' current positions.
+    void pressure_gradient(std::span<const Scalar> m, std::span<const Scalar> P, std::vector<vec_type>& out) const {
+        out.resize(P.size());
+        Neighbourhood_t::parallel_for(P.size(), [&](std::size_t i) {
+            vec_type grad = vec_type::Zero();
+            if (is_fluid_[i])
+                hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                    grad += (grad_self_weight(m, i, j) * P[i] + grad_weight(m, i, j) * P[j]) * g;
+                });
+            out[i] = grad;
+        });
     }
     [[nodiscard]] Scalar grad_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         return pressure_weight(m, i, j, j);
@@ -565,11 +576,15 @@ private:
 
     // The Morris-Laplacian pair coefficient (times r_ij.grad W_ij < 0 it is positive): -8 m_j/(rho_i+rho_j)^2
     // with one phase; with several, in number densities (see grad_weight), -8 V0_j/(sigma_i+sigma_j)^2
-    // times 2/(rho0_i + rho0_j), the inverse of the pair's mean reference density.
+    // times 2/(rho0_i + rho0_j), the inverse of the pair's mean reference density. A wall particle
+    // extends the fluid it bounds, so in the pair mean it takes fluid i's rho0 (its own volume
+    // V0_j stays): with the walls' phase-0 density, sand (2000) on a floor saw a pair density of
+    // 1500 and its bottom rows came out 1.3 % of the bottom pressure too high.
     [[nodiscard]] Scalar morris_coefficient(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase) {
             const Scalar ss = rho_force_[i] / rho0_[i] + rho_force_[j] / rho0_[j];
-            return -Scalar(16) * m[j] / (rho0_[j] * ss * ss * (rho0_[i] + rho0_[j]));
+            const Scalar rho0_pair = is_fluid_[j] ? rho0_[j] : rho0_[i];
+            return -Scalar(16) * m[j] / (rho0_[j] * ss * ss * (rho0_[i] + rho0_pair));
         } else {
             const Scalar rs = rho_force_[i] + rho_force_[j];
             return -Scalar(8) * m[j] / (rs * rs);
@@ -660,14 +675,23 @@ private:
     std::vector<std::size_t> particle_of_;
 };
 
+/// \brief Free-surface flags of ConsistentISPH: the density ratio (the paper's rho*/rho0 < 0.98)
+/// with one phase; the position divergence with several, because next to a sand-water interface
+/// the number density dips to 0.98 and a density-ratio flag there switched on consistent PPE rows
+/// in the interior, which seeded 4-5 % pressure noise (docs/two_phase.md). With one phase the
+/// density ratio is the better of the two (hydrostatic tank: late speed 8.9e-4 against 1.1e-3
+/// sqrt(gH); the standing Bingham column: the geometric flags let it slump by more than dx).
+template <class Rheology>
+using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), PositionDivergenceSurface, DensityRatioSurface>;
+
 /// \brief The composition validated on the still tank (docs/isph_status.md): the consistent
-/// operator near the free surface with Morris's elsewhere, the stabilised source, density-ratio
-/// surface flags, the quintic spline (with the cubic spline the square starting lattice
+/// operator near the free surface with Morris's elsewhere, the stabilised source, the surface
+/// flags above, the quintic spline (with the cubic spline the square starting lattice
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
 /// (the paper's stress divergence leaves odd-even velocity modes undamped).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<Eigen::IncompleteLUT>, Viscous,
-                                     StabilisedSource, DensityRatioSurface, NoShifting, ConsistentLaplacian>;
+                                     StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian>;
 
 }  // namespace shoal

@@ -1,0 +1,28 @@
+#pragma once
+// Run-control options that the dam_break and beach drivers share: threads, the ISPH factorisation
+// reuse, checkpoints and restarts. Declared once here so the names, ranges and help texts cannot
+// drift apart; each driver's Options derives from RunControl.
+#include <string>
+
+#include <shoal/io/cli.hpp>
+
+namespace examples {
+
+struct RunControl {
+    int threads = 0;              // OpenMP threads (0: all)
+    int ppe_refactor_every = 1;   // ISPH: pressure solves one incomplete factorisation serves
+    double checkpoint_every = 0;  // simulated s between checkpoints (0: only on SIGINT/SIGTERM)
+    std::string restart;          // checkpoint to continue from (empty: a fresh start)
+};
+
+// Adds --threads, --ppe-refactor-every, --checkpoint-every (at most `longest_run` s) and --restart.
+inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunControl& rc, double longest_run) {
+    return cli.integer("threads", rc.threads, "OpenMP threads (0: all)", 0, 1024)
+        .integer("ppe-refactor-every", rc.ppe_refactor_every,
+                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
+        .number("checkpoint-every", rc.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)",
+                0.0, longest_run)
+        .text("restart", rc.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
+}
+
+}  // namespace examples
