@@ -285,6 +285,12 @@ private:
             P[w] = std::max(sum, Scalar(0));  // a wall does not pull on the fluid
             rho[w] = density_of(P[w]);
         });
+        inv_rho_.resize(n);
+        p_over_rho2_.resize(n);
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            inv_rho_[i] = Scalar(1) / rho[i];
+            p_over_rho2_[i] = P[i] * inv_rho_[i] * inv_rho_[i];
+        });
         const Scalar h = hood_.h(), c0 = static_cast<Scalar>(options_.c0());
         const Scalar eta_sq = options_.sph.eta_sq_factor * h * h;
         const auto alpha = static_cast<Scalar>(options_.alpha), delta = static_cast<Scalar>(options_.delta);
@@ -299,30 +305,33 @@ private:
             }
             vec_type acc = g;
             Scalar rate = 0;
-            const Scalar pi = P[i] / (rho[i] * rho[i]);
+            const Scalar inv_rho_i = inv_rho_[i];
             [[maybe_unused]] const Scalar mu_i = fused_viscosity ? phase_mu_[phase_[i]] : Scalar(0);
+            // Per pair one division, q = 1/(r^2 + eta^2) (two where the artificial viscosity acts);
+            // 1/rho_j and P_j/rho_j^2 come from per-particle arrays filled above.
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& gw) {
                 const vec_type vij = v[i] - v[j];
+                const Scalar q = Scalar(1) / (r * r + eta_sq);
+                const Scalar rg_over_r2 = rij.dot(gw) * q;  // <= 0
                 if constexpr (fused_viscosity) {
                     // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
                     if (viscous && (is_fluid_[j] || no_slip)) {
                         const Scalar mu_sum = is_fluid_[j] ? interphase_viscosity_sum(mu_i, phase_mu_[phase_[j]], !multiphase || phase_[i] == phase_[j])
                                                            : mu_i + mu_i;
                         const vec_type vij_viscous = is_fluid_[j] ? vij : vec_type(v[i] - walls_.ghost_velocity[j]);
-                        acc += Viscous::pair_term(m[j], mu_sum, rho[i], rho[j], rij, r, gw, eta_sq, vij_viscous);
+                        acc += Viscous::pair_term(m[j], mu_sum, inv_rho_i, inv_rho_[j], rg_over_r2, vij_viscous);
                     }
                 }
                 // One phase: m_j v_ij.grad W; several: rho_i (m_j/rho_j) v_ij.grad W (volume form).
-                rate += (multiphase ? rho[i] / rho[j] : Scalar(1)) * m[j] * vij.dot(gw);
+                rate += (multiphase ? rho[i] * inv_rho_[j] : Scalar(1)) * m[j] * vij.dot(gw);
                 if (delta > 0 && is_fluid_[j] && (!multiphase || phase_[i] == phase_[j])) {
                     // Fourtakas et al. (2019): diffuse only the non-hydrostatic part of rho_j - rho_i.
                     const Scalar rho_h = hydrostatic_density_difference(-rij, phase_[i]);
-                    rate += delta * h * c0 * Scalar(2) * m[j] / rho[j] * (rho[j] - rho[i] - rho_h) * (-rij.dot(gw)) /
-                            (r * r + eta_sq);
+                    rate -= delta * h * c0 * Scalar(2) * m[j] * inv_rho_[j] * (rho[j] - rho[i] - rho_h) * rg_over_r2;
                 }
-                Scalar pij = multiphase ? (P[i] + P[j]) / (rho[i] * rho[j]) : pi + P[j] / (rho[j] * rho[j]);
+                Scalar pij = multiphase ? (P[i] + P[j]) * inv_rho_i * inv_rho_[j] : p_over_rho2_[i] + p_over_rho2_[j];
                 const Scalar vr = vij.dot(rij);
-                if (vr < 0) pij += -alpha * c0 * h * vr / (Scalar(0.5) * (rho[i] + rho[j]) * (r * r + eta_sq));
+                if (vr < 0) pij -= alpha * c0 * h * vr * q * Scalar(2) / (rho[i] + rho[j]);
                 acc -= m[j] * pij * gw;
             });
             a[i] = acc;
@@ -369,6 +378,7 @@ private:
     std::vector<Scalar> phase_mu_;                                ///< per phase: viscosity (Newtonian laws)
     Scalar inverse_gamma_ = 0;                                    ///< 1 / gamma, for the pair loop
     std::vector<vec_type> viscous_velocity_;
+    std::vector<Scalar> inv_rho_, p_over_rho2_;  ///< per particle, for the pair loop: 1/rho, P/rho^2
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
 

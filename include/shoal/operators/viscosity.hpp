@@ -77,11 +77,12 @@ struct BasicMorrisViscosity {
     static constexpr bool has_pair_term = true;
     Correction correction{};
 
-    /// \brief Morris's term of one pair, \f$ c_{ij} (v_i - v_j) \f$ (see detail::morris_coefficient).
+    /// \brief Morris's term of one pair, \f$ c_{ij} (v_i - v_j) \f$ (see detail::morris_coefficient),
+    /// from quantities a pair loop already has: the inverse densities and
+    /// \f$ r_{ij}\cdot\nabla_i W_{ij} / (r_{ij}^2+\eta^2) \f$ (no division per pair).
     template <class S, int Dim>
-    [[nodiscard]] static Vec<S, Dim> pair_term(S m_j, S mu_sum, S rho_i, S rho_j, const Vec<S, Dim>& rij, S r,
-                                              const Vec<S, Dim>& g, S eta_sq, const Vec<S, Dim>& vij) {
-        return detail::morris_coefficient(m_j, mu_sum, rho_i, rho_j, rij, r, g, eta_sq) * vij;
+    [[nodiscard]] static Vec<S, Dim> pair_term(S m_j, S mu_sum, S inv_rho_i, S inv_rho_j, S rg_over_r2, const Vec<S, Dim>& vij) {
+        return (m_j * mu_sum * rg_over_r2 * inv_rho_i * inv_rho_j) * vij;
     }
 
     template <bool newtonian = true, class Hood, class S, int Dim, class MuOf, class PairSum, class TakesPart>
