@@ -30,6 +30,7 @@ struct DamBreakRun {
     std::size_t fluid_lost = 0;
     double max_error = 0;     // max |Z_sim - Z_exp| / Z_exp over T <= 3, Martin & Moyce
     double max_error_ko = 0;  // the same against Koshizuka & Oka's experiment
+    double max_error_mps = 0; // the same against Koshizuka & Oka's MPS simulation (numerical, incompressible)
 };
 
 // Front error against one experimental table, T <= 3.
@@ -66,6 +67,7 @@ DamBreakRun dam_break(typename Solver::Options o, const char* label) {
     std::printf("%s, a/dx = 20: %s\n", label, summary.line().c_str());
     r.max_error = front_error(r.front, "dambreak_martin_moyce_1952_front.csv", label);
     r.max_error_ko = front_error(r.front, "dambreak_koshizuka_oka_1996_front_exp.csv", label);
+    r.max_error_mps = front_error(r.front, "dambreak_koshizuka_oka_1996_front_mps.csv", label);
     return r;
 }
 
@@ -115,6 +117,17 @@ TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[v
     const auto& r = isph_dam_break();
     std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3\n", r.fluid_lost);
     CHECK(r.fluid_lost == 0);
+}
+
+// A numerical reference, the other incompressible particle method: Koshizuka & Oka's MPS
+// solution of the same problem (their paper's simulation curve, not the experiment). ISPH
+// follows it within 5 % for T <= 3 (measured: max 3.1 %, slightly behind it near T = 1),
+// while both lead the experiments by up to 18-22 %: the lead over Martin & Moyce is shared by
+// the two incompressible methods, not a defect of this one (docs/isph_status.md). WCSPH with
+// alpha 0.1 lags the MPS curve by up to 13 % (printed, not checked).
+TEST_CASE("ISPH dam break: front within 5 % of the MPS simulation of Koshizuka & Oka for T <= 3",
+          "[validation][isph][dam-break]") {
+    CHECK(isph_dam_break().max_error_mps < 0.05);
 }
 
 // The issue's goal for ISPH. Not met: the front leads Martin & Moyce by up to 17.7 % near
