@@ -9,6 +9,7 @@
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/scenes/lattice.hpp"
 
 namespace {
@@ -30,7 +31,7 @@ HydrostaticErrors settle(typename Solver::Options o, double width, double depth,
     using K = typename Solver::kernel_type;
     constexpr bool incompressible = !requires(Solver& s, typename Solver::state_type& st) { s.set_hydrostatic(st, 1.0); };
     const double mass = incompressible ? shoal::lattice_mass<K>(dx, o.sph.h(), o.sph.rho0) : 0.0;
-    const int layers = incompressible ? shoal::wall_layers_for<K>(o.sph.h_over_dx) : 3;
+    const int layers = shoal::wall_layers_for<K>(o.sph.h_over_dx);  // 3 for the cubic spline, 4 for the quintic
     shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0, 0, mass);
     shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + 0.1), dx, layers, o.sph.rho0, true, mass);
     Solver solver(o);
@@ -93,9 +94,33 @@ TEST_CASE("WCSPH hydrostatic tank: pressure is rho g (H - y) and no particle ent
 
 // Not met yet: the speed falls to 4e-4 sqrt(gH) by t = 0.6 s, then a slow rearrangement of the
 // square lattice near the bottom (the same with delta = 0 and with mu = 0) brings it back to
-// about 3e-3 sqrt(gH) by t = 1.5 s. Kept visible, allowed to fail, until it is fixed.
+// about 3e-3 sqrt(gH) by t = 1.5 s: the cubic spline's square lattice is unstable under load.
+// With the quintic spline the target is met (the test below). Kept visible for the cubic.
 TEST_CASE("WCSPH hydrostatic tank: speed below 1e-3 sqrt(gH) (target not yet met)", "[validation][wcsph][!mayfail]") {
     CHECK(wcsph_tank().speed < 1e-3);
+}
+
+// The same tank with the quintic spline (support 3h, 4 wall layers): the square lattice does not
+// rearrange, as with ISPH (docs/isph_status.md), and the speed target is met. Measured: pressure
+// error 1.0 % of rho g H, speed 1.7e-4 sqrt(gH) at t_end and at most 2.5e-4 over the last
+// quarter, no wall penetration (the cubic spline: 4.6e-3 over the last quarter).
+TEST_CASE("WCSPH hydrostatic tank with the quintic spline: pressure within 2 % and speed below 1e-3 sqrt(gH) and no particle in a wall",
+          "[validation][wcsph]") {
+    using Solver = shoal::WCSPH<2, double, shoal::QuinticSpline>;
+    Solver::Options o;
+    o.sph.dx = 0.01;
+    const double depth = 0.4, width = 0.2;
+    o.max_velocity = std::sqrt(2 * 9.81 * depth);
+    o.alpha = 0.1;
+    o.delta = 0.1;
+    const auto e = settle<Solver>(o, width, depth, 1.5);
+    std::printf("WCSPH (quintic) hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
+                "max speed %.3e sqrt(gH) at t_end and %.3e over the last quarter (tol 1e-3), deepest wall penetration %.3e m (tol 0)\n",
+                e.pressure, e.speed, e.late_speed, e.penetration);
+    CHECK(e.pressure < 0.02);
+    CHECK(e.speed < 1e-3);
+    CHECK(e.late_speed < 1e-3);
+    CHECK(e.penetration <= 0.0);
 }
 
 // ISPH: 0.4 m x 0.4 m, dx = 0.01 m (40 deep), fixed dt = 2e-3 s, 2 s, water viscosity.
