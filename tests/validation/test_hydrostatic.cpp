@@ -67,22 +67,27 @@ HydrostaticErrors settle(typename Solver::Options o, double width, double depth,
 
 }  // namespace
 
-// One settling run (about 16,000 steps), shared by the two test cases below.
+// WCSPH's tank: 0.2 m x 0.4 m, dx = 0.01 m (40 deep), alpha 0.1, delta 0.1, 1.5 s (about 16,000
+// steps with the cubic spline); `kernel` names the kernel in the printed line.
+template <class Solver>
+HydrostaticErrors wcsph_settle(const char* kernel) {
+    typename Solver::Options o;
+    o.sph.dx = 0.01;
+    const double depth = 0.4, width = 0.2;
+    o.max_velocity = std::sqrt(2 * 9.81 * depth);
+    o.alpha = 0.1;
+    o.delta = 0.1;
+    const auto e = settle<Solver>(o, width, depth, 1.5);
+    std::printf("WCSPH (%s) hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
+                "max speed %.3e sqrt(gH) at t_end and %.3e over the last quarter (target 1e-3), deepest wall penetration "
+                "%.3e m (tol 0)\n",
+                kernel, e.pressure, e.speed, e.late_speed, e.penetration);
+    return e;
+}
+
+// The cubic spline's run, shared by the two test cases below.
 const HydrostaticErrors& wcsph_tank() {
-    static const HydrostaticErrors errors = [] {
-        using Solver = shoal::WCSPH<2>;
-        Solver::Options o;
-        o.sph.dx = 0.01;
-        const double depth = 0.4, width = 0.2;
-        o.max_velocity = std::sqrt(2 * 9.81 * depth);
-        o.alpha = 0.1;
-        o.delta = 0.1;
-        const auto e = settle<Solver>(o, width, depth, 1.5);
-        std::printf("WCSPH hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
-                    "max speed %.3e sqrt(gH) (target 1e-3), deepest wall penetration %.3e m (tol 0)\n",
-                    e.pressure, e.speed, e.penetration);
-        return e;
-    }();
+    static const HydrostaticErrors errors = wcsph_settle<shoal::WCSPH<2>>("cubic");
     return errors;
 }
 
@@ -106,17 +111,7 @@ TEST_CASE("WCSPH hydrostatic tank: speed below 1e-3 sqrt(gH) (target not yet met
 // quarter, no wall penetration (the cubic spline: 4.6e-3 over the last quarter).
 TEST_CASE("WCSPH hydrostatic tank with the quintic spline: pressure within 2 % and speed below 1e-3 sqrt(gH) and no particle in a wall",
           "[validation][wcsph]") {
-    using Solver = shoal::WCSPH<2, double, shoal::QuinticSpline>;
-    Solver::Options o;
-    o.sph.dx = 0.01;
-    const double depth = 0.4, width = 0.2;
-    o.max_velocity = std::sqrt(2 * 9.81 * depth);
-    o.alpha = 0.1;
-    o.delta = 0.1;
-    const auto e = settle<Solver>(o, width, depth, 1.5);
-    std::printf("WCSPH (quintic) hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
-                "max speed %.3e sqrt(gH) at t_end and %.3e over the last quarter (tol 1e-3), deepest wall penetration %.3e m (tol 0)\n",
-                e.pressure, e.speed, e.late_speed, e.penetration);
+    const auto e = wcsph_settle<shoal::WCSPH<2, double, shoal::QuinticSpline>>("quintic");
     CHECK(e.pressure < 0.02);
     CHECK(e.speed < 1e-3);
     CHECK(e.late_speed < 1e-3);

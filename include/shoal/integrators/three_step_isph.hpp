@@ -579,7 +579,7 @@ private:
     // times 2/(rho0_i + rho0_j), the inverse of the pair's mean reference density. A wall particle
     // extends the fluid it bounds, so in the pair mean it takes fluid i's rho0 (its own volume
     // V0_j stays): with the walls' phase-0 density, sand (2000) on a floor saw a pair density of
-    // 1500 and its bottom rows came out 1.3 % of the bottom pressure too high.
+    // 1500 and its bottom rows came out up to 1.8 % of the bottom pressure too high.
     [[nodiscard]] Scalar morris_coefficient(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase) {
             const Scalar ss = rho_force_[i] / rho0_[i] + rho_force_[j] / rho0_[j];
