@@ -44,6 +44,13 @@ template <int D, class S>
 using ValidatedISPH = shoal::ConsistentISPH<D, S>;
 template <int D, class S>
 using StandardSPH = shoal::WCSPH<D, S>;
+// The validated composition with the previous default preconditioner (IncompleteLUT) instead of
+// SurfaceBlockAMG, for an A/B of the pressure solve.
+template <int D, class S>
+using ValidatedISPHWithILUT = shoal::ThreeStepISPH<D, S, shoal::QuinticSpline, shoal::CellList, shoal::Newtonian,
+                                                   shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>, shoal::MorrisViscosity,
+                                                   shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting,
+                                                   shoal::ConsistentLaplacian>;
 
 template <class Solver>
 typename Solver::Options options_for(double dx) {
@@ -154,13 +161,13 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, float>)->Apply(resolutions_2d
 BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({50, 2})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHWithILUT<2, double>)->Name("ILUT/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>, 10)->Name("ReusedFactor10/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<3, double>)->Apply(resolution_3d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<3, double>)->Apply(resolution_3d);
 
 // Scaling: per-particle cost of a step from 1e4 to 1e6 fluid particles (2D, the same tank,
 // dx = sqrt(2 m^2 / N)), one thread. Compare the counters' inverse, seconds per particle-step.
-// ISPH to 1e5 only: its serial incomplete factorisation makes a 1e6-particle step take minutes.
 template <int... Resolutions>
 void scaling_2d(benchmark::internal::Benchmark* b) {
     for (int a_over_dx : {Resolutions...}) b->Args({a_over_dx, 1});
@@ -168,7 +175,7 @@ void scaling_2d(benchmark::internal::Benchmark* b) {
 }
 // a/dx = 71, 224, 707: 2 (a/dx)^2 = 1.0e4, 1.0e5, 1.0e6 fluid particles.
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("Scaling/StandardSPH")->Apply(scaling_2d<71, 224, 707>);
-BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("Scaling/ValidatedISPH")->Apply(scaling_2d<71, 224>);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("Scaling/ValidatedISPH")->Apply(scaling_2d<71, 224, 707>);
 
 // A scene pays only for what it uses: the validated one-phase Newtonian ISPH step written with
 // the general phase list (Phases<Newtonian>, one phase) and with two phases of the same law

@@ -10,7 +10,7 @@ namespace examples {
 
 struct RunControl {
     int threads = 0;              // OpenMP threads (0: all)
-    int ppe_refactor_every = 1;   // ISPH: pressure solves one incomplete factorisation serves
+    int ppe_refactor_every = 1;   // ISPH: pressure solves one preconditioner set-up serves
     double checkpoint_every = 0;  // simulated s between checkpoints (0: only on SIGINT/SIGTERM)
     std::string restart;          // checkpoint to continue from (empty: a fresh start)
 };
@@ -19,7 +19,7 @@ struct RunControl {
 inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunControl& rc, double longest_run) {
     return cli.integer("threads", rc.threads, "OpenMP threads (0: all)", 0, 1024)
         .integer("ppe-refactor-every", rc.ppe_refactor_every,
-                 "ISPH: pressure solves one incomplete factorisation serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
+                 "ISPH: pressure solves one preconditioner set-up serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
         .number("checkpoint-every", rc.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)",
                 0.0, longest_run)
         .text("restart", rc.restart, "continue from this checkpoint (give the same options as the run that wrote it)");

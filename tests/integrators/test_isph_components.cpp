@@ -164,11 +164,12 @@ TEST_CASE("ISPH with the consistent Laplacian: one projection from rest is hydro
     CHECK(consistent.speed < 1e-3);
 }
 
-// Reusing the incomplete factorisation (EigenBiCGSTAB::refactor_every): ConsistentISPH on a small
-// dam break, 40 steps at a fixed dt with a fresh ILUT every step and with one every 10 solves.
+// Reusing the preconditioner (EigenBiCGSTAB::refactor_every): ConsistentISPH on a small dam break,
+// 40 steps at a fixed dt with a fresh preconditioner (SurfaceBlockAMG) every step and with one
+// every 10 solves.
 // The pressures are converged to the same tolerance (1e-6), so the two runs may differ only at
 // that level: positions within 1e-5 dx, pressures within 1e-4 rho g H.
-TEST_CASE("ISPH: a reused incomplete factorisation gives the same flow to the solver's tolerance", "[isph][pressure]") {
+TEST_CASE("ISPH: a reused preconditioner gives the same flow to the solver's tolerance", "[isph][pressure]") {
     using Solver = shoal::ConsistentISPH<2>;
     const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
     struct Run {
@@ -197,7 +198,7 @@ TEST_CASE("ISPH: a reused incomplete factorisation gives the same flow to the so
         dx_max = std::max(dx_max, (a[shoal::field::position][i] - b[shoal::field::position][i]).norm() / 0.025);
         dp_max = std::max(dp_max, std::abs(a[shoal::field::pressure][i] - b[shoal::field::pressure][i]) / (1000 * 9.81 * 0.5));
     }
-    std::printf("ILUT every solve: %d factorisations, %d BiCGSTAB iterations; every 10th: %d factorisations, %d iterations; "
+    std::printf("preconditioner built every solve: %d times, %d BiCGSTAB iterations; every 10th solve: %d times, %d iterations; "
                 "largest difference after 40 steps: position %.2e dx (tol 1e-5), pressure %.2e rho g H (tol 1e-4)\n",
                 fresh.factorisations, fresh.iterations, reused.factorisations, reused.iterations, dx_max, dp_max);
     CHECK(fresh.factorisations == 40);

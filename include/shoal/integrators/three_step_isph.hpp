@@ -52,6 +52,7 @@
 #include "shoal/pressure/concepts.hpp"
 #include "shoal/pressure/eigen_solver.hpp"
 #include "shoal/pressure/laplacian.hpp"
+#include "shoal/pressure/multigrid.hpp"
 #include "shoal/pressure/source.hpp"
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/phases.hpp"
@@ -65,7 +66,8 @@ namespace shoal {
 /// \tparam Rheology        viscosity law (Newtonian), or `Phases<Laws...>` for several materials
 ///                         (rheology/phases.hpp: two-phase sums only when there are two phases)
 /// \tparam PressureSolver  EigenBiCGSTAB<Eigen::IncompleteLUT> (assembled; see eigen_solver.hpp for why ILUT),
-///                         EigenBiCGSTAB<> (Jacobi) or JacobiRelaxation (explicit)
+///                         EigenBiCGSTAB<SurfaceBlockAMG> (multigrid; ConsistentISPH's), EigenBiCGSTAB<> (Jacobi)
+///                         or JacobiRelaxation (explicit)
 /// \tparam Viscous         StressDivergence (the paper's eq. 5), MorrisViscosity, or ImplicitMorrisViscosity
 ///                         (backward Euler: no viscous time-step limit)
 /// \tparam Source          DensityInvariantSource (the paper's) or DivergenceFreeSource
@@ -688,10 +690,11 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// operator near the free surface with Morris's elsewhere, the stabilised source, the surface
 /// flags above, the quintic spline (with the cubic spline the square starting lattice
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
-/// (the paper's stress divergence leaves odd-even velocity modes undamped).
+/// (the paper's stress divergence leaves odd-even velocity modes undamped). The pressure system is
+/// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows.
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity>
-using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<Eigen::IncompleteLUT>, Viscous,
+using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<SurfaceBlockAMG>, Viscous,
                                      StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian>;
 
 }  // namespace shoal

@@ -8,8 +8,10 @@
 /// 50-170 iterations on a still tank and breaks down in the dam break (relative residual 18
 /// after 124 iterations at t = 0.1 s, dx = 0.05 m); with `Eigen::IncompleteLUT` it needs 2-4
 /// iterations and runs the dam break to wall impact, at the price of a serial factorisation
-/// every step. The ISPH solver therefore defaults to IncompleteLUT; this template's own
-/// default stays the diagonal one.
+/// every step. The paper's composition (`ThreeStepISPH`'s default) therefore uses IncompleteLUT;
+/// `ConsistentISPH` uses `SurfaceBlockAMG` (pressure/multigrid.hpp: multigrid on the Z-matrix
+/// rows, a sparse LU on the free-surface band; 4-5x faster than ILUT on the dam break). This
+/// template's own default stays the diagonal one.
 ///
 /// ILUT's thresholds: Eigen's defaults (drop 1e-12, fill 10) make it an almost exact LU that
 /// takes 98 % of an ISPH step. Dropping below 1e-4 of the row norm with fill factor 5 costs
@@ -34,15 +36,35 @@
 namespace shoal {
 
 /// \brief Assembles the sparse matrix (CSR, row-major) from a row visitor, in parallel.
+///
+/// One visit per row (a row of ConsistentLaplacian costs a two-ring neighbour sum): each thread
+/// takes a contiguous range of rows into its own buffer, and the buffers are copied into place in
+/// row order, so the matrix does not depend on the thread count.
 template <class S, class RowVisitor>
 void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A) {
     std::vector<int> count(n + 1, 0);
-    const auto rows = static_cast<std::ptrdiff_t>(n);
-    SHOAL_OMP(parallel for schedule(static))
-    for (std::ptrdiff_t k = 0; k < rows; ++k) {
-        int c = 0;
-        row(static_cast<std::size_t>(k), [&](std::size_t, S) { ++c; });
-        count[static_cast<std::size_t>(k) + 1] = c;
+    const int threads = max_threads();
+    std::vector<std::vector<std::pair<int, S>>> buffer(static_cast<std::size_t>(threads));
+    std::vector<std::size_t> first_row(static_cast<std::size_t>(threads) + 1, n);
+    SHOAL_OMP(parallel num_threads(threads))
+    {
+        int t = 0, used = 1;
+#if defined(_OPENMP)
+        t = omp_get_thread_num();
+        used = omp_get_num_threads();
+#endif
+        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(used);
+        const std::size_t end = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(used);
+        first_row[static_cast<std::size_t>(t)] = begin;
+        auto& entries = buffer[static_cast<std::size_t>(t)];
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::size_t row_start = entries.size();
+            row(k, [&](std::size_t col, S v) { entries.emplace_back(static_cast<int>(col), v); });
+            // Eigen wants sorted column indices within a row (stable: equal columns keep their order).
+            std::stable_sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end(),
+                             [](const auto& a, const auto& b) { return a.first < b.first; });
+            count[k + 1] = static_cast<int>(entries.size() - row_start);
+        }
     }
     for (std::size_t k = 0; k < n; ++k) count[k + 1] += count[k];
     A.resize(static_cast<int>(n), static_cast<int>(n));
@@ -50,26 +72,23 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
     std::copy(count.begin(), count.end(), A.outerIndexPtr());
     int* inner = A.innerIndexPtr();
     S* value = A.valuePtr();
+    const auto buffers = static_cast<std::ptrdiff_t>(buffer.size());
     SHOAL_OMP(parallel for schedule(static))
-    for (std::ptrdiff_t k = 0; k < rows; ++k) {
-        const int begin = count[static_cast<std::size_t>(k)];
-        int at = begin;
-        row(static_cast<std::size_t>(k), [&](std::size_t col, S v) {
-            inner[at] = static_cast<int>(col);
+    for (std::ptrdiff_t t = 0; t < buffers; ++t) {
+        const auto& entries = buffer[static_cast<std::size_t>(t)];
+        if (entries.empty()) continue;
+        std::size_t at = static_cast<std::size_t>(count[first_row[static_cast<std::size_t>(t)]]);
+        for (const auto& [col, v] : entries) {
+            inner[at] = col;
             value[at] = v;
             ++at;
-        });
-        // Eigen wants sorted column indices within a row (insertion sort: rows are short).
-        for (int a = begin + 1; a < at; ++a)
-            for (int b = a; b > begin && inner[b - 1] > inner[b]; --b) {
-                std::swap(inner[b - 1], inner[b]);
-                std::swap(value[b - 1], value[b]);
-            }
+        }
     }
 }
 
 /// \brief Pressure solver: assemble, then Eigen's BiCGSTAB with preconditioner `Precond`.
-/// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT)
+/// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT), or
+///                 AggregationAMG / SurfaceBlockAMG (pressure/multigrid.hpp)
 ///
 /// Reusing the preconditioner (`refactor_every` > 1): the particles move little in a step, so
 /// one step's incomplete factorisation still preconditions the next steps' matrices well; it

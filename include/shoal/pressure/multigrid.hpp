@@ -1,0 +1,303 @@
+#pragma once
+/// \file
+/// \brief Algebraic multigrid preconditioners for the assembled pressure system.
+///
+/// `AggregationAMG`: smoothed-aggregation algebraic multigrid (Vanek, Mandel & Brezina 1996,
+/// Computing 56:179-196), one V-cycle per application, damped Jacobi smoothing. It works on
+/// Z-matrices (positive diagonal, non-positive off-diagonals) such as the Morris PPE Laplacian
+/// and the walls' pressure-extrapolation rows.
+///
+/// `SurfaceBlockAMG`: the preconditioner for PPE systems that are Z-matrices except in a band
+/// of rows, as `ConsistentLaplacian`'s two-ring rows next to the free surface (positive
+/// off-diagonals, diagonal as small as 0.07 of the off-diagonal sum). On such rows Jacobi
+/// smoothing does not converge and multigrid alone fails (measured on the dam break, a/dx = 50,
+/// 5,529 unknowns: the V-cycle as an iteration grows the residual by 1.4x per cycle; as a
+/// BiCGSTAB preconditioner 150-190 iterations, no better than Jacobi's 344). So it splits the
+/// work (a multiplicative Schwarz combination): AMG on the Z-matrix surrogate M of A (each row's
+/// positive off-diagonals lumped onto its diagonal, which keeps the row sums), then an exact
+/// sparse LU solve of A restricted to the block B of non-Z rows and their neighbours, then AMG
+/// again:  z1 = M_amg^-1 r,  z2 = z1 + E_B A_BB^-1 E_B^T (r - A z1),  z = z2 + M_amg^-1 (r - A z2).
+/// Dam break (ConsistentISPH, BiCGSTAB to 1e-6, one thread): a/dx = 50 2-3 iterations and
+/// 84 ms per solve against IncompleteLUT's 4 and 288 ms; a/dx = 100 (21,022 unknowns) 3 and
+/// 280 ms against 11 and 1,077 ms. The AMG set-up and the block's LU run side by side on two
+/// threads. Both are deterministic: the result does not depend on the thread count.
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "shoal/core/parallel.hpp"
+
+namespace shoal {
+
+/// \brief Smoothed-aggregation AMG (Vanek, Mandel & Brezina 1996) as an Eigen preconditioner.
+///
+/// Set-up per level: strong couplings |a_ij| >= theta sqrt(|a_ii a_jj|) (theta = `strength`,
+/// halved on each coarser level), greedy aggregation of a node with its strong neighbours,
+/// piecewise-constant tentative prolongator P0, smoothed P = (I - omega D^-1 A) P0 with
+/// omega = 4 / (3 lambda_max(D^-1 A)), restriction R = P^T, coarse operator R A P; the coarsest
+/// level (at most `coarse_size` unknowns) is solved by dense LU. Application: one V-cycle with
+/// `sweeps` damped-Jacobi sweeps before and after each coarse correction, from a zero guess
+/// (a fixed linear operator, as a Krylov preconditioner must be).
+template <class S>
+class AggregationAMG {
+public:
+    using matrix_type = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
+    using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+    double strength = 0.02;  ///< theta on the finest level
+    int coarse_size = 400;   ///< direct solve at or below this many unknowns
+    int sweeps = 2;          ///< Jacobi sweeps before and after each coarse correction
+    int max_levels = 12;
+
+    AggregationAMG& compute(const matrix_type& A) {
+        levels_.clear();
+        info_ = Eigen::Success;
+        matrix_type current = A;
+        double theta = strength;
+        for (int l = 0; l < max_levels; ++l) {
+            Level level;
+            level.A = std::move(current);
+            level.inv_diag = level.A.diagonal().cwiseInverse();
+            if (!level.inv_diag.allFinite()) {
+                info_ = Eigen::NumericalIssue;
+                return *this;
+            }
+            level.omega = S(4) / (S(3) * lambda_max(level.A, level.inv_diag));
+            const auto n = level.A.rows();
+            int aggregates = 0;
+            std::vector<int> agg;
+            if (n > coarse_size && l + 1 < max_levels) agg = aggregate(level.A, theta, aggregates);
+            if (agg.empty() || aggregates >= n * 9 / 10) {  // small enough, or no longer coarsening
+                levels_.push_back(std::move(level));
+                break;
+            }
+            level.P = smoothed_prolongator(level, agg, aggregates);
+            level.R = level.P.transpose();
+            current = level.R * (level.A * level.P);
+            levels_.push_back(std::move(level));
+            theta *= 0.5;
+        }
+        coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));
+        return *this;
+    }
+
+    vector_type solve(const vector_type& b) const {
+        vector_type x;
+        cycle(0, b, x);
+        return x;
+    }
+    Eigen::ComputationInfo info() const { return info_; }
+    std::size_t level_count() const { return levels_.size(); }
+    Eigen::Index level_size(std::size_t l) const { return levels_[l].A.rows(); }
+
+private:
+    struct Level {
+        matrix_type A, P, R;
+        vector_type inv_diag;
+        S omega = 0;
+    };
+
+    // Power iteration on D^-1 A (a deterministic start vector), 12 steps.
+    static S lambda_max(const matrix_type& A, const vector_type& inv_diag) {
+        vector_type v(A.rows());
+        for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = S(1) + S(0.1) * std::sin(static_cast<S>(k));
+        S lambda = 1;
+        for (int it = 0; it < 12; ++it) {
+            vector_type w = inv_diag.cwiseProduct(A * v);
+            const S norm_w = w.norm(), norm_v = v.norm();
+            if (!(norm_w > S(0))) break;
+            lambda = norm_w / norm_v;
+            v = w / norm_w;
+        }
+        return std::max(lambda, S(1e-12));
+    }
+
+    // Greedy aggregation over the symmetrised strong-coupling graph: (1) a node none of whose
+    // strong neighbours is taken roots an aggregate with all of them; (2) a node left over joins
+    // an aggregate from (1) it is strongly coupled to; (3) the rest group with their free
+    // neighbours. Returns agg[i] and the number of aggregates.
+    static std::vector<int> aggregate(const matrix_type& A, double theta, int& count) {
+        const int n = static_cast<int>(A.rows());
+        const vector_type d = A.diagonal().cwiseAbs();
+        auto is_strong = [&](int i, int j, S v) { return j != i && std::abs(v) >= theta * std::sqrt(d[i] * d[j]); };
+        // The symmetrised graph in CSR: count both directions, fill, then sort and compact each row.
+        std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+        for (int i = 0; i < n; ++i)
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it)
+                if (is_strong(i, static_cast<int>(it.col()), it.value())) {
+                    ++start[static_cast<std::size_t>(i) + 1];
+                    ++start[static_cast<std::size_t>(it.col()) + 1];
+                }
+        for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+        std::vector<int> fill(start.begin(), start.end() - 1), neighbours(static_cast<std::size_t>(start[n]));
+        for (int i = 0; i < n; ++i)
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
+                const int j = static_cast<int>(it.col());
+                if (is_strong(i, j, it.value())) {
+                    neighbours[static_cast<std::size_t>(fill[i]++)] = j;
+                    neighbours[static_cast<std::size_t>(fill[j]++)] = i;
+                }
+            }
+        std::vector<int> end(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+            auto first = neighbours.begin() + start[i], last = neighbours.begin() + start[i + 1];
+            std::sort(first, last);
+            end[i] = static_cast<int>(std::unique(first, last) - neighbours.begin());
+        }
+        auto strong = [&](int i, auto&& f) {
+            for (int k = start[i]; k < end[i]; ++k) f(neighbours[static_cast<std::size_t>(k)]);
+        };
+        std::vector<int> agg(static_cast<std::size_t>(n), -1);
+        count = 0;
+        for (int i = 0; i < n; ++i) {
+            if (agg[i] >= 0) continue;
+            bool free = true;
+            strong(i, [&](int j) { free = free && agg[j] < 0; });
+            if (!free) continue;
+            agg[i] = count;
+            strong(i, [&](int j) { agg[j] = count; });
+            ++count;
+        }
+        const std::vector<int> first = agg;
+        for (int i = 0; i < n; ++i)
+            if (agg[i] < 0) strong(i, [&](int j) {
+                    if (agg[i] < 0 && first[j] >= 0) agg[i] = first[j];
+                });
+        for (int i = 0; i < n; ++i) {
+            if (agg[i] >= 0) continue;
+            agg[i] = count;
+            strong(i, [&](int j) {
+                if (agg[j] < 0) agg[j] = count;
+            });
+            ++count;
+        }
+        return agg;
+    }
+
+    static matrix_type smoothed_prolongator(const Level& level, const std::vector<int>& agg, int aggregates) {
+        std::vector<Eigen::Triplet<S>> t;
+        t.reserve(agg.size());
+        for (std::size_t i = 0; i < agg.size(); ++i) t.emplace_back(static_cast<int>(i), agg[i], S(1));
+        matrix_type P0(level.A.rows(), aggregates);
+        P0.setFromTriplets(t.begin(), t.end());
+        matrix_type AP0 = level.A * P0;
+        matrix_type P = P0 - (level.omega * level.inv_diag).asDiagonal() * AP0;
+        P.prune(S(0));
+        return P;
+    }
+
+    void cycle(std::size_t l, const vector_type& b, vector_type& x) const {
+        const Level& L = levels_[l];
+        if (l + 1 == levels_.size()) {
+            x = coarse_.solve(b);
+            return;
+        }
+        x = L.omega * L.inv_diag.cwiseProduct(b);
+        for (int s = 1; s < sweeps; ++s) x += L.omega * L.inv_diag.cwiseProduct(b - L.A * x);
+        vector_type coarse_x;
+        cycle(l + 1, L.R * (b - L.A * x), coarse_x);
+        x += L.P * coarse_x;
+        for (int s = 0; s < sweeps; ++s) x += L.omega * L.inv_diag.cwiseProduct(b - L.A * x);
+    }
+
+    std::vector<Level> levels_;
+    Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> coarse_;
+    Eigen::ComputationInfo info_ = Eigen::Success;
+};
+
+/// \brief AMG on the Z-matrix part, sparse LU on the block of non-Z rows (see the file comment).
+template <class S>
+class SurfaceBlockAMG {
+public:
+    using matrix_type = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
+    using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+    SurfaceBlockAMG& compute(const matrix_type& A) {
+        A_ = A;
+        matrix_type M = A;
+        const auto n = static_cast<int>(A.rows());
+        std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
+        for (int i = 0; i < n; ++i) {
+            S lumped = 0;
+            S* diagonal = nullptr;
+            for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
+                if (it.col() == i)
+                    diagonal = &it.valueRef();
+                else if (it.value() > S(0)) {
+                    lumped += it.value();
+                    it.valueRef() = S(0);
+                }
+            }
+            if (lumped > S(0) && diagonal) {
+                *diagonal += lumped;
+                in_block[static_cast<std::size_t>(i)] = 1;
+            }
+        }
+        M.prune(S(0));
+        // The block: the non-Z rows and every unknown their rows reach.
+        std::vector<unsigned char> member = in_block;
+        for (int i = 0; i < n; ++i)
+            if (in_block[static_cast<std::size_t>(i)])
+                for (typename matrix_type::InnerIterator it(A, i); it; ++it) member[static_cast<std::size_t>(it.col())] = 1;
+        block_.clear();
+        std::vector<int> position(static_cast<std::size_t>(n), -1);
+        for (int i = 0; i < n; ++i)
+            if (member[static_cast<std::size_t>(i)]) {
+                position[static_cast<std::size_t>(i)] = static_cast<int>(block_.size());
+                block_.push_back(i);
+            }
+        std::vector<Eigen::Triplet<S>> t;
+        for (std::size_t k = 0; k < block_.size(); ++k)
+            for (typename matrix_type::InnerIterator it(A, block_[k]); it; ++it)
+                if (position[static_cast<std::size_t>(it.col())] >= 0)
+                    t.emplace_back(static_cast<int>(k), position[static_cast<std::size_t>(it.col())], it.value());
+        Eigen::SparseMatrix<S> B(static_cast<Eigen::Index>(block_.size()), static_cast<Eigen::Index>(block_.size()));
+        B.setFromTriplets(t.begin(), t.end());
+        bool block_ok = true;
+        // Independent set-ups, one per thread when there are two.
+        const int threads = std::min(2, max_threads());
+        SHOAL_OMP(parallel sections num_threads(threads))
+        {
+            SHOAL_OMP(section)
+            amg_.compute(M);
+            SHOAL_OMP(section)
+            {
+                if (!block_.empty()) {
+                    lu_.compute(B);
+                    block_ok = lu_.info() == Eigen::Success;
+                }
+            }
+        }
+        info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
+        return *this;
+    }
+
+    vector_type solve(const vector_type& r) const {
+        vector_type z = amg_.solve(r);
+        if (block_.empty()) return z;
+        const vector_type residual = r - A_ * z;
+        vector_type local(static_cast<Eigen::Index>(block_.size()));
+        for (std::size_t k = 0; k < block_.size(); ++k) local[static_cast<Eigen::Index>(k)] = residual[block_[k]];
+        const vector_type correction = lu_.solve(local);
+        for (std::size_t k = 0; k < block_.size(); ++k) z[block_[k]] += correction[static_cast<Eigen::Index>(k)];
+        z += amg_.solve(r - A_ * z);
+        return z;
+    }
+    Eigen::ComputationInfo info() const { return info_; }
+    std::size_t block_size() const { return block_.size(); }
+    const AggregationAMG<S>& multigrid() const { return amg_; }
+
+private:
+    matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
+    AggregationAMG<S> amg_;
+    Eigen::SparseLU<Eigen::SparseMatrix<S>> lu_;
+    std::vector<int> block_;
+    Eigen::ComputationInfo info_ = Eigen::Success;
+};
+
+}  // namespace shoal

@@ -1,0 +1,91 @@
+// The multigrid preconditioners of the pressure solve (pressure/multigrid.hpp): smoothed
+// aggregation on a Poisson matrix, and SurfaceBlockAMG on a matrix with a band of non-Z rows,
+// each as the preconditioner of BiCGSTAB to a relative residual of 1e-8.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <vector>
+
+#include "shoal/pressure/eigen_solver.hpp"
+#include "shoal/pressure/multigrid.hpp"
+
+namespace {
+
+using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+using Vector = Eigen::VectorXd;
+
+// The 5-point Laplacian on an m x m grid with Dirichlet sides. With `band` > 0 the top `band`
+// rows of the grid take a 9-point two-ring stencil instead
+// (two-ring neighbours at +0.15, one-ring at -1.15, diagonal 4, row sum 0): positive
+// off-diagonals and a weak diagonal, as ConsistentLaplacian's two-ring rows at a free surface.
+Matrix poisson(int m, int band = 0) {
+    std::vector<Eigen::Triplet<double>> t;
+    auto id = [m](int i, int j) { return i * m + j; };
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) {
+            const bool wide = i >= m - band;
+            auto add = [&](int di, int dj, double v) {
+                const int a = i + di, b = j + dj;
+                if (a >= 0 && a < m && b >= 0 && b < m) t.emplace_back(id(i, j), id(a, b), v);
+            };
+            const double near = wide ? -1.15 : -1.0, far = wide ? 0.15 : 0.0;  // row sum 0 either way
+            add(0, 0, 4.0);
+            for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+                add(di, dj, near);
+                if (far != 0) add(2 * di, 2 * dj, far);
+            }
+        }
+    Matrix A(m * m, m * m);
+    A.setFromTriplets(t.begin(), t.end());
+    return A;
+}
+
+template <template <class...> class Precond>
+shoal::SolveReport solve(const Matrix& A) {
+    shoal::EigenBiCGSTAB<Precond> solver;
+    solver.tolerance = 1e-8;
+    auto row = [&](std::size_t k, auto&& emit) {
+        for (Matrix::InnerIterator it(A, static_cast<Eigen::Index>(k)); it; ++it) emit(static_cast<std::size_t>(it.col()), it.value());
+    };
+    const Vector b = Vector::Ones(A.rows());
+    Vector x = Vector::Zero(A.rows());
+    auto report = solver.template solve<double>(static_cast<std::size_t>(A.rows()), row, b, x);
+    report.residual = (b - A * x).norm() / b.norm();  // checked here, not only as the solver reports it
+    return report;
+}
+
+}  // namespace
+
+TEST_CASE("AggregationAMG: BiCGSTAB on the 2D Poisson matrix converges in a few iterations at any size", "[pressure][amg]") {
+    for (int m : {40, 80, 160}) {
+        const Matrix A = poisson(m);
+        shoal::AggregationAMG<double> amg;
+        amg.compute(A);
+        const auto amg_report = solve<shoal::AggregationAMG>(A);
+        const auto jacobi_report = solve<Eigen::DiagonalPreconditioner>(A);
+        std::printf("Poisson %d x %d: AMG %zu levels, %d iterations (tol 10); Jacobi %d iterations\n", m, m, amg.level_count(),
+                    amg_report.iterations, jacobi_report.iterations);
+        CHECK(amg_report.converged);
+        CHECK(amg_report.residual <= 1e-7);
+        CHECK(amg_report.iterations <= 10);
+        CHECK(amg.level_count() >= 2);
+        CHECK(amg_report.iterations * 4 < jacobi_report.iterations);
+    }
+}
+
+TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiCGSTAB still converges fast", "[pressure][amg]") {
+    const int m = 80, band = 6;
+    const Matrix A = poisson(m, band);
+    shoal::SurfaceBlockAMG<double> preconditioner;
+    preconditioner.compute(A);
+    const auto report = solve<shoal::SurfaceBlockAMG>(A);
+    const auto amg_only = solve<shoal::AggregationAMG>(A);
+    std::printf("Poisson %d x %d with %d wide rows: block %zu unknowns (expected %d), %d iterations (tol 10); AMG alone %d "
+                "iterations, converged %d\n",
+                m, m, band, preconditioner.block_size(), (band + 2) * m, report.iterations, amg_only.iterations, amg_only.converged);
+    CHECK(preconditioner.info() == Eigen::Success);
+    CHECK(preconditioner.block_size() == static_cast<std::size_t>((band + 2) * m));  // the band and the two rows its stencil reaches
+    CHECK(report.converged);
+    CHECK(report.residual <= 1e-7);
+    CHECK(report.iterations <= 10);
+}
