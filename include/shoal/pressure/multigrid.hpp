@@ -21,6 +21,9 @@
 /// 84 ms per solve against IncompleteLUT's 4 and 288 ms; a/dx = 100 (21,022 unknowns) 3 and
 /// 280 ms against 11 and 1,077 ms. The AMG set-up and the block's LU run side by side on two
 /// threads. Both are deterministic: the result does not depend on the thread count.
+/// Limitation: where the fluid is a thin layer or a splash nearly every row is a two-ring row,
+/// the block is the whole matrix and this is a sparse LU of it, about as costly as IncompleteLUT
+/// (dam break after the wall impact; docs/benchmarks.md, "Time to solution").
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
