@@ -125,6 +125,18 @@ public:
         });
     }
 
+    /// \brief Visits each pair {i, j} within the support once, `f(i, j, rij, r2)`, on all threads
+    /// when the search offers `for_each_pair_in_parallel` (concurrent calls share no particle, and
+    /// a particle's calls come in an order that does not depend on the thread count), serially
+    /// otherwise. For pair loops that add to both particles.
+    template <class F>
+    void for_each_pair_in_parallel(F&& f) const {
+        if constexpr (requires { search_.for_each_pair_in_parallel(f); })
+            search_.for_each_pair_in_parallel(f);
+        else
+            search_.for_each_pair(f);
+    }
+
     /// \brief Summation density \f$ \rho_i = \sum_j m_j W_{ij} \f$ (self term included), fluid and walls.
     void summation_density(std::span<const Scalar> mass, std::span<Scalar> rho) const {
         const Scalar w0 = kernel_.W(Scalar(0), h_);

@@ -93,14 +93,16 @@ public:
     };
 
     explicit WCSPH(Options options, Domain<Dim, Scalar> domain = {}, std::vector<MovingBoundary<Dim, Scalar>> moving = {})
-        : options_((options.validate(), options)), hood_(options_.sph.h(), domain), moving_(std::move(moving)) {}
+        : options_((options.validate(), options)), hood_(options_.sph.h(), domain), moving_(std::move(moving)) {
+        if (options_.gamma == std::floor(options_.gamma)) integer_gamma_ = static_cast<int>(options_.gamma);
+    }
 
     [[nodiscard]] const Options& options() const { return options_; }
 
     /// \brief Tait pressure of density rho in phase `phase` (walls: phase 0).
     [[nodiscard]] Scalar pressure_of(Scalar rho, std::uint8_t phase = 0) const {
         const auto rho0 = reference_density(phase);
-        return stiffness(phase) * (static_cast<Scalar>(std::pow(rho / rho0, options_.gamma)) - Scalar(1));
+        return stiffness(phase) * (tait_power(rho / rho0) - Scalar(1));
     }
     /// \brief Inverse of the equation of state.
     [[nodiscard]] Scalar density_of(Scalar p, std::uint8_t phase = 0) const {
@@ -168,36 +170,34 @@ public:
         auto rho_old = p[field::density_old];
         auto a = p[field::acceleration];
         auto drho = p[field::density_rate];
-        for (std::size_t i = 0; i < n; ++i) {
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             x_old[i] = x[i];
             v_old[i] = v[i];
             rho_old[i] = rho[i];
-        }
+        });
         set_boundary_velocity(p, state.time, dt_in);
         compute_rates(p);
         // Predictor to t + dt/2.
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!is_fluid_[i]) continue;
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
             x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * v_old[i]));
             v[i] = v_old[i] + Scalar(0.5) * dt * a[i];
             rho[i] = rho_old[i] + Scalar(0.5) * dt * drho[i];
-        }
+        });
         move_boundaries(p, state.time, dt_in, 0.5);
         set_boundary_velocity(p, state.time + 0.5 * dt_in, dt_in);
         compute_rates(p);
         // Corrector to t + dt.
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!is_fluid_[i]) continue;
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
             v[i] = v_old[i] + dt * a[i];
             x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * (v[i] + v_old[i])));
             const Scalar eps = -drho[i] / rho[i] * dt;
             rho[i] = rho_old[i] * (Scalar(2) - eps) / (Scalar(2) + eps);
-        }
+        });
         move_boundaries(p, state.time, dt_in, 1.0);
         set_boundary_velocity(p, state.time + dt_in, dt_in);
-        auto P = p[field::pressure];
-        for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) P[i] = pressure_of(rho[i], phase_[i]);
+        update_fluid_pressure(p);
         state.time += dt_in;
         ++state.step;
     }
@@ -226,16 +226,37 @@ public:
         phase_mu_.resize(phase_count_v<Rheology>);
         phase_rho0_.resize(phase_count_v<Rheology>);
         phase_rho0_over_stiffness_.resize(phase_count_v<Rheology>);
+        phase_stiffness_.resize(phase_count_v<Rheology>);
         for (std::size_t k = 0; k < phase_count_v<Rheology>; ++k) {
             const auto phase = static_cast<std::uint8_t>(k);
             phase_mu_[k] = static_cast<Scalar>(table.viscosity(phase, Scalar(0)));
             phase_rho0_[k] = reference_density(phase);
             phase_rho0_over_stiffness_[k] = reference_density(phase) / stiffness(phase);
+            phase_stiffness_[k] = stiffness(phase);
         }
         initialised_ = true;
     }
 
 private:
+    // (rho/rho0)^gamma: by repeated squaring for an integer gamma (the usual 7), else std::pow.
+    [[nodiscard]] Scalar tait_power(Scalar ratio) const {
+        if (integer_gamma_ == 0) return static_cast<Scalar>(std::pow(ratio, options_.gamma));
+        Scalar result = 1, base = ratio;
+        for (int e = integer_gamma_; e > 0; e >>= 1) {
+            if (e & 1) result *= base;
+            base *= base;
+        }
+        return result;
+    }
+
+    void update_fluid_pressure(particles_type& p) const {
+        const auto rho = p[field::density];
+        auto P = p[field::pressure];
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+            if (is_fluid_[i]) P[i] = phase_stiffness_[phase_[i]] * (tait_power(rho[i] / phase_rho0_[phase_[i]]) - Scalar(1));
+        });
+    }
+
     void set_boundary_velocity(particles_type& p, double t, double dt) {
         auto v = p[field::velocity];
         for (const auto& body : moving_) {
@@ -269,8 +290,7 @@ private:
         auto a = p[field::acceleration];
         auto drho = p[field::density_rate];
         hood_.update(x);
-        for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i]) P[i] = pressure_of(rho[i], phase_[i]);
+        update_fluid_pressure(p);
         // Walls: pressure extrapolated from the fluid, density from the inverse equation of state.
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho), walls_);
         Neighbourhood_t::parallel_for(n, [&](std::size_t w) {
@@ -298,44 +318,69 @@ private:
         const bool no_slip = options_.sph.wall_slip == WallSlip::no_slip;
         const bool viscous = options_.rheology.max_viscosity() > 0;
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-            if (!is_fluid_[i]) {
-                a[i] = vec_type::Zero();
-                drho[i] = 0;
-                return;
-            }
-            vec_type acc = g;
-            Scalar rate = 0;
-            const Scalar inv_rho_i = inv_rho_[i];
-            [[maybe_unused]] const Scalar mu_i = fused_viscosity ? phase_mu_[phase_[i]] : Scalar(0);
-            // Per pair one division, q = 1/(r^2 + eta^2) (two where the artificial viscosity acts);
-            // 1/rho_j and P_j/rho_j^2 come from per-particle arrays filled above.
-            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& gw) {
-                const vec_type vij = v[i] - v[j];
-                const Scalar q = Scalar(1) / (r * r + eta_sq);
-                const Scalar rg_over_r2 = rij.dot(gw) * q;  // <= 0
+            a[i] = is_fluid_[i] ? g : vec_type::Zero();
+            drho[i] = 0;
+        });
+        // Each pair once, added to both particles (walls take nothing): with grad_j W_ji =
+        // -grad_i W_ij the pressure, artificial-viscosity, continuity and Morris terms of j are
+        // those of i with m_i for m_j and the sign of the vector terms flipped. Per pair one
+        // division, q = 1/(r^2 + eta^2) (two where the artificial viscosity acts); 1/rho and
+        // P/rho^2 come from the per-particle arrays filled above.
+        const kernel_type& kernel = hood_.kernel();
+        const Scalar diffusion = Scalar(2) * delta * h * c0;
+        hood_.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const vec_type& rij, Scalar r2) {
+            const bool fluid_i = is_fluid_[i] != 0, fluid_j = is_fluid_[j] != 0;
+            if (!fluid_i && !fluid_j) return;
+            const Scalar r = std::sqrt(r2);
+            const vec_type gw = kernel.gradW(rij, r, h);
+            const vec_type vij = v[i] - v[j];
+            const Scalar q = Scalar(1) / (r2 + eta_sq);
+            const Scalar rg_over_r2 = rij.dot(gw) * q;  // <= 0, the same seen from j
+            Scalar pij = multiphase ? (P[i] + P[j]) * inv_rho_[i] * inv_rho_[j] : p_over_rho2_[i] + p_over_rho2_[j];
+            const Scalar vr = vij.dot(rij);
+            if (vr < 0) pij -= alpha * c0 * h * vr * q * Scalar(2) / (rho[i] + rho[j]);
+            const vec_type pressure = pij * gw;   // i takes -m_j times it, j takes +m_i times it
+            const Scalar v_dot_gw = vij.dot(gw);  // = v_ji . grad_j W_ji
+            // Continuity, one phase: m_j v_ij.grad W; several: rho_i (m_j/rho_j) v_ij.grad W (volume form).
+            auto continuity = [&](std::size_t to, std::size_t from) {
+                return (multiphase ? rho[to] * inv_rho_[from] : Scalar(1)) * m[from] * v_dot_gw;
+            };
+            if (fluid_i && fluid_j) {
+                vec_type acc_i = -m[j] * pressure, acc_j = m[i] * pressure;
+                Scalar rate_i = continuity(i, j), rate_j = continuity(j, i);
+                const bool same_phase = !multiphase || phase_[i] == phase_[j];
                 if constexpr (fused_viscosity) {
-                    // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
-                    if (viscous && (is_fluid_[j] || no_slip)) {
-                        const Scalar mu_sum = is_fluid_[j] ? interphase_viscosity_sum(mu_i, phase_mu_[phase_[j]], !multiphase || phase_[i] == phase_[j])
-                                                           : mu_i + mu_i;
-                        const vec_type vij_viscous = is_fluid_[j] ? vij : vec_type(v[i] - walls_.ghost_velocity[j]);
-                        acc += Viscous::pair_term(m[j], mu_sum, inv_rho_i, inv_rho_[j], rg_over_r2, vij_viscous);
+                    if (viscous) {
+                        const Scalar mu_sum = interphase_viscosity_sum(phase_mu_[phase_[i]], phase_mu_[phase_[j]], same_phase);
+                        const vec_type t = Viscous::pair_term(Scalar(1), mu_sum, inv_rho_[i], inv_rho_[j], rg_over_r2, vij);
+                        acc_i += m[j] * t;
+                        acc_j -= m[i] * t;
                     }
                 }
-                // One phase: m_j v_ij.grad W; several: rho_i (m_j/rho_j) v_ij.grad W (volume form).
-                rate += (multiphase ? rho[i] * inv_rho_[j] : Scalar(1)) * m[j] * vij.dot(gw);
-                if (delta > 0 && is_fluid_[j] && (!multiphase || phase_[i] == phase_[j])) {
+                if (delta > 0 && same_phase) {
                     // Fourtakas et al. (2019): diffuse only the non-hydrostatic part of rho_j - rho_i.
-                    const Scalar rho_h = hydrostatic_density_difference(-rij, phase_[i]);
-                    rate -= delta * h * c0 * Scalar(2) * m[j] * inv_rho_[j] * (rho[j] - rho[i] - rho_h) * rg_over_r2;
+                    const auto [rho_h_ij, rho_h_ji] = hydrostatic_density_differences(vec_type(-rij), phase_[i]);
+                    rate_i -= diffusion * m[j] * inv_rho_[j] * (rho[j] - rho[i] - rho_h_ij) * rg_over_r2;
+                    rate_j -= diffusion * m[i] * inv_rho_[i] * (rho[i] - rho[j] - rho_h_ji) * rg_over_r2;
                 }
-                Scalar pij = multiphase ? (P[i] + P[j]) * inv_rho_i * inv_rho_[j] : p_over_rho2_[i] + p_over_rho2_[j];
-                const Scalar vr = vij.dot(rij);
-                if (vr < 0) pij -= alpha * c0 * h * vr * q * Scalar(2) / (rho[i] + rho[j]);
-                acc -= m[j] * pij * gw;
-            });
-            a[i] = acc;
-            drho[i] = rate;
+                a[i] += acc_i;
+                a[j] += acc_j;
+                drho[i] += rate_i;
+                drho[j] += rate_j;
+                return;
+            }
+            // A fluid particle f and a wall particle w.
+            const std::size_t f = fluid_i ? i : j, w = fluid_i ? j : i;
+            vec_type acc = fluid_i ? vec_type(-m[w] * pressure) : vec_type(m[w] * pressure);
+            if constexpr (fused_viscosity) {
+                // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
+                if (viscous && no_slip) {
+                    const Scalar mu = phase_mu_[phase_[f]];
+                    acc += Viscous::pair_term(m[w], mu + mu, inv_rho_[f], inv_rho_[w], rg_over_r2, vec_type(v[f] - walls_.ghost_velocity[w]));
+                }
+            }
+            a[f] += acc;
+            drho[f] += continuity(f, w);
         });
         if constexpr (fused_viscosity) return;
         // Physical viscosity (walls give ghost velocities for no-slip).
@@ -355,16 +400,23 @@ private:
     }
 
     // rho0 ((1 + e)^(1/gamma) - 1) with e = rho0 g.(x_j - x_i) / B: the hydrostatic density of j
-    // relative to i (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190). Within a
-    // kernel support |e| is about 1e-4 (2 h rho0 g / B), where the cubic Taylor polynomial
-    // k e (1 + (k-1)/2 e (1 + (k-2)/3 e)), k = 1/gamma, is exact to a relative 1e-10 and saves the
-    // pow() per pair that took about half of a WCSPH step; larger |e| takes the pow().
-    [[nodiscard]] Scalar hydrostatic_density_difference(const vec_type& x_ji, std::uint8_t phase) const {
+    // relative to i (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190), and that
+    // of i relative to j (e -> -e), for x_ji = x_j - x_i. Within a kernel support |e| is about
+    // 1e-4 (2 h rho0 g / B), where the cubic Taylor polynomial k e (1 + (k-1)/2 e (1 + (k-2)/3 e)),
+    // k = 1/gamma, is exact to a relative 1e-10 and saves the pow() per pair that took about half
+    // of a WCSPH step; larger |e| takes the pow().
+    [[nodiscard]] std::pair<Scalar, Scalar> hydrostatic_density_differences(const vec_type& x_ji, std::uint8_t phase) const {
         const Scalar rho0 = phase_rho0_[phase];
         const Scalar e = phase_rho0_over_stiffness_[phase] * options_.sph.gravity.dot(x_ji);
-        const Scalar k = inverse_gamma_;
-        if (std::abs(e) < Scalar(1e-3)) return rho0 * k * e * (Scalar(1) + (k - Scalar(1)) / Scalar(2) * e * (Scalar(1) + (k - Scalar(2)) / Scalar(3) * e));
-        return rho0 * (static_cast<Scalar>(std::pow(std::max(Scalar(1) + e, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
+        if (std::abs(e) < Scalar(1e-3)) {
+            const Scalar k = inverse_gamma_;
+            const Scalar a = rho0 * k * e, b = (k - Scalar(1)) / Scalar(2) * e, c = (k - Scalar(2)) / Scalar(3) * e;
+            return {a * (Scalar(1) + b * (Scalar(1) + c)), -a * (Scalar(1) - b * (Scalar(1) - c))};
+        }
+        auto relative = [&](Scalar ratio) {
+            return rho0 * (static_cast<Scalar>(std::pow(std::max(ratio, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
+        };
+        return {relative(Scalar(1) + e), relative(Scalar(1) - e)};
     }
 
     Options options_;
@@ -374,9 +426,10 @@ private:
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
     std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
-    std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_;  ///< per phase: rho0, rho0 / B
+    std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_, phase_stiffness_;  ///< per phase: rho0, rho0 / B, B
     std::vector<Scalar> phase_mu_;                                ///< per phase: viscosity (Newtonian laws)
     Scalar inverse_gamma_ = 0;                                    ///< 1 / gamma, for the pair loop
+    int integer_gamma_ = 0;                                       ///< gamma when it is a whole number, else 0
     std::vector<vec_type> viscous_velocity_;
     std::vector<Scalar> inv_rho_, p_over_rho2_;  ///< per particle, for the pair loop: 1/rho, P/rho^2
     ViscousScratch<Scalar, Dim> viscous_scratch_;

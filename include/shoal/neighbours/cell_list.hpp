@@ -25,6 +25,7 @@
 
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
+#include "shoal/core/parallel.hpp"
 #include "shoal/core/vec.hpp"
 #include "shoal/neighbours/detail/checks.hpp"
 
@@ -80,14 +81,39 @@ public:
 
     template <class F>
     void for_each_pair(F&& f) const {
-        const auto n = static_cast<index_type>(ids_.size());
-        for (index_type s = 0; s < n; ++s) {
-            const std::size_t i = ids_[s];
-            auto g = [&](std::size_t j, const vec_type& d, Scalar r2) { f(i, j, d, r2); };
-            if (periodic_)
-                scan<true>(s, s + 1, g);
-            else
-                scan<false>(s, s + 1, g);
+        pairs_from_slots(0, static_cast<index_type>(ids_.size()), f);
+    }
+
+    /// \brief `for_each_pair` on all threads, for pair loops that add to both particles of a pair:
+    /// calls that run at the same time never share a particle, and the calls that involve one
+    /// particle come in an order that does not depend on the thread count (so sums gathered this
+    /// way are bit-identical for any thread count). The cells are cut into slabs of at least two
+    /// cell layers along the last axis; the pairs of a slab (those whose first particle lies in
+    /// it, as `for_each_pair` visits them, in the same order) reach at most into the first layer
+    /// of the next slab (on a periodic last axis, the first slab's also into the last layer of
+    /// the last slab, hence an even slab count there). Even slabs run concurrently, then odd ones.
+    template <class F>
+    void for_each_pair_in_parallel(F&& f) const {
+        const int layers = ncell_[Dim - 1];
+        int slabs = layers / 2;
+        if (domain_.is_periodic(Dim - 1) && slabs % 2 == 1) --slabs;
+        if (slabs < 2) {
+            for_each_pair(f);
+            return;
+        }
+        index_type layer_cells = 1;
+        for (int k = 0; k + 1 < Dim; ++k) layer_cells *= static_cast<index_type>(ncell_[k]);
+        auto first_slot = [&](int slab) {
+            const int layer = slab == slabs ? layers : 2 * slab;  // the last slab takes the remainder
+            return cell_start_[static_cast<index_type>(layer) * layer_cells];
+        };
+        for (int colour = 0; colour < 2; ++colour) {
+            const std::ptrdiff_t count = (slabs - colour + 1) / 2;
+            SHOAL_OMP(parallel for schedule(dynamic, 1))
+            for (std::ptrdiff_t k = 0; k < count; ++k) {
+                const int slab = colour + 2 * static_cast<int>(k);
+                pairs_from_slots(first_slot(slab), first_slot(slab + 1), f);
+            }
         }
     }
 
@@ -110,6 +136,19 @@ public:
     }
 
 private:
+    // The pairs (s, t > s) of the slots s in [begin, end), as f(id of s, id of t, rij, r2).
+    template <class F>
+    void pairs_from_slots(index_type begin, index_type end, F& f) const {
+        for (index_type s = begin; s < end; ++s) {
+            const std::size_t i = ids_[s];
+            auto g = [&](std::size_t j, const vec_type& d, Scalar r2) { f(i, j, d, r2); };
+            if (periodic_)
+                scan<true>(s, s + 1, g);
+            else
+                scan<false>(s, s + 1, g);
+        }
+    }
+
     // Cells are numbered with x fastest: c = ix + nx * (iy + ny * iz).
     void setup_grid(std::span<const vec_type> x) {
         // A margin above the radius keeps every pair within reach despite rounding in the binning.

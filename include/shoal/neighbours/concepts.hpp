@@ -7,6 +7,10 @@
 ///   where rij = x_i - x_j (minimum image on periodic axes) and r2 = |rij|^2. Safe to call
 ///   concurrently for different i (a parallel gather loop).
 /// - `for_each_pair(f)` calls `f(i, j, rij, r2)` once per unordered pair {i, j} within the radius.
+/// - Optional: `for_each_pair_in_parallel(f)`, the same visit on all threads, where concurrent
+///   calls share no particle and each particle's calls come in an order that does not depend on
+///   the thread count (CellList has it; `Neighbourhood::for_each_pair_in_parallel` falls back to
+///   the serial `for_each_pair` for a search without it).
 /// Visits never allocate. Self-pairs are never visited; coincident particles (r2 = 0) are.
 
 #include <concepts>
