@@ -52,10 +52,18 @@ using ValidatedISPHWithILUT = shoal::ThreeStepISPH<D, S, shoal::QuinticSpline, s
                                                    shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting,
                                                    shoal::ConsistentLaplacian>;
 
+// WCSPH with Verlet time stepping (one rate evaluation per step instead of the symplectic two).
+template <int D, class S>
+struct VerletSPH : shoal::WCSPH<D, S> {
+    using shoal::WCSPH<D, S>::WCSPH;
+    static constexpr bool verlet = true;
+};
+
 template <class Solver>
 typename Solver::Options options_for(double dx) {
     typename Solver::Options o;
     o.sph.dx = dx;
+    if constexpr (requires { Solver::verlet; }) o.scheme = Solver::Scheme::verlet;
     if constexpr (Solver::dim == 3) o.sph.gravity = shoal::Vec<scalar_of<Solver>, 3>(0, 0, -g);
     if constexpr (requires { o.max_velocity; }) {
         o.max_velocity = 2 * std::sqrt(g * column_height);  // shallow-water front speed
@@ -156,6 +164,8 @@ void resolution_3d(benchmark::internal::Benchmark* b) {
 
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, VerletSPH<2, double>)->Name("Verlet/StandardSPH<2, double>")->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, VerletSPH<2, float>)->Name("Verlet/StandardSPH<2, float>")->Apply(resolutions_2d);
 // The paper's composition only at the coarsest resolution: on the dam break its pressures are
 // already unphysical within ten steps (docs/isph_status.md), so finer runs measure a blow-up.
 BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({50, 2})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -18,6 +18,7 @@ namespace dam_break {
 
 struct Options : examples::RunControl {
     std::string solver = "wcsph", kernel = "cubic", ppe_operator = "consistent", out = "dam_break_out", data_dir = SHOAL_VALIDATION_DATA_DIR;
+    std::string wcsph_scheme = "symplectic";
     double dx = 0.02, t_end = 1.0, output_every = 0.01, vtu_every = 0.1;
     std::optional<double> dt;
     shoal::DamBreakGeometry geometry{};
@@ -50,7 +51,9 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .text("out", opt.out, "output folder")
         .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
-        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0);
+        .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
+        .choice("wcsph-scheme", opt.wcsph_scheme, "WCSPH time integration: symplectic (two rate evaluations per step) or verlet (one)",
+                {"symplectic", "verlet"});
     examples::declare_run_control(cli, opt, 1e4);
     return cli.parse(argc, argv);
 }

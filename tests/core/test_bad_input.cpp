@@ -82,6 +82,7 @@ std::vector<BadInput> rows() {
     add("alpha = -0.1", "'alpha'", [] { construct<W>([](auto& o) { o.max_velocity = 1; o.alpha = -0.1; }); });
     add("delta = 2", "'delta'", [] { construct<W>([](auto& o) { o.max_velocity = 1; o.delta = 2; }); });
     add("WCSPH cfl = 0", "'cfl'", [] { construct<W>([](auto& o) { o.max_velocity = 1; o.cfl = 0; }); });
+    add("verlet_euler_every = 0", "'verlet_euler_every'", [] { construct<W>([](auto& o) { o.max_velocity = 1; o.verlet_euler_every = 0; }); });
     // ISPH.
     add("ISPH cfl = 1.5", "'cfl'", [] { construct<I>([](auto& o) { o.cfl = 1.5; }); });
     add("pressure tolerance = 0", "'tolerance'", [] { construct<I>([](auto& o) { o.pressure.tolerance = 0; }); });

@@ -114,6 +114,15 @@ TEST_CASE("a restarted WCSPH run is bit-identical to an uninterrupted one", "[io
     check_restart<Solver>("wcsph", o);
 }
 
+// Verlet keeps step n-1 in the *_old fields, which the checkpoint carries like every field.
+TEST_CASE("a restarted WCSPH run with Verlet time stepping is bit-identical to an uninterrupted one", "[io][checkpoint]") {
+    using Solver = shoal::WCSPH<2, double>;
+    Solver::Options o;
+    o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
+    o.scheme = Solver::Scheme::verlet;
+    check_restart<Solver>("wcsph-verlet", o);
+}
+
 TEST_CASE("a restarted ISPH run is bit-identical to an uninterrupted one", "[io][checkpoint]") {
     using Solver = shoal::ConsistentISPH<2, double>;
     check_restart<Solver>("isph", Solver::Options{});

@@ -71,14 +71,17 @@ DamBreakRun dam_break(typename Solver::Options o, const char* label) {
     return r;
 }
 
+DamBreakRun wcsph_run(shoal::WCSPH<2>::Scheme scheme, const char* label) {
+    using Solver = shoal::WCSPH<2>;
+    Solver::Options o;
+    o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
+    o.alpha = 0.1;
+    o.scheme = scheme;
+    return dam_break<Solver>(o, label);
+}
+
 const DamBreakRun& wcsph_dam_break() {
-    static const DamBreakRun run = [] {
-        using Solver = shoal::WCSPH<2>;
-        Solver::Options o;
-        o.max_velocity = 2 * std::sqrt(9.81 * 2.0);
-        o.alpha = 0.1;
-        return dam_break<Solver>(o, "WCSPH (alpha 0.1)");
-    }();
+    static const DamBreakRun run = wcsph_run(shoal::WCSPH<2>::Scheme::symplectic, "WCSPH (alpha 0.1)");
     return run;
 }
 
@@ -102,6 +105,31 @@ TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[val
 // resolution (12.7 % at a/dx = 40), so it is not a discretisation error.
 TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][wcsph][dam-break][!mayfail]") {
     CHECK(wcsph_dam_break().max_error < 0.05);
+}
+
+// Verlet time stepping (one rate evaluation per step, against the symplectic scheme's two) at the
+// same adaptive dt: the front follows the symplectic run's within 2 % at every output time (both
+// schemes are second order in dt; their gap should be far below the 10 % between either and the
+// experiment).
+TEST_CASE("WCSPH dam break with Verlet time stepping: the front follows the symplectic run within 2 %", "[validation][wcsph][dam-break]") {
+    const auto verlet = wcsph_run(shoal::WCSPH<2>::Scheme::verlet, "WCSPH (alpha 0.1, Verlet)");
+    const auto& symplectic = wcsph_dam_break();
+    CHECK(verlet.fluid_lost == 0);
+    REQUIRE(symplectic.front.size() >= 2);
+    double gap = 0;
+    for (const auto& [T, Z] : verlet.front) {
+        if (T < symplectic.front.front().T || T > symplectic.front.back().T) continue;
+        // The symplectic front at the same T, linearly interpolated between its output times.
+        auto next = std::lower_bound(symplectic.front.begin(), symplectic.front.end(), T,
+                                     [](const Point& p, double t) { return p.T < t; });
+        if (next == symplectic.front.begin()) ++next;
+        const auto& hi = *next;
+        const auto& lo = *(next - 1);
+        const double z = lo.Z + (hi.Z - lo.Z) * (T - lo.T) / (hi.T - lo.T);
+        gap = std::max(gap, std::abs(Z - z) / z);
+    }
+    std::printf("WCSPH dam break, Verlet against symplectic: max front difference %.2f %% (tol 2 %%)\n", 100 * gap);
+    CHECK(gap < 0.02);
 }
 
 TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][isph][dam-break]") {

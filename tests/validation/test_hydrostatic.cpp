@@ -70,18 +70,19 @@ HydrostaticErrors settle(typename Solver::Options o, double width, double depth,
 // WCSPH's tank: 0.2 m x 0.4 m, dx = 0.01 m (40 deep), alpha 0.1, delta 0.1, 1.5 s (about 16,000
 // steps with the cubic spline); `kernel` names the kernel in the printed line.
 template <class Solver>
-HydrostaticErrors wcsph_settle(const char* kernel) {
+HydrostaticErrors wcsph_settle(const char* kernel, typename Solver::Scheme scheme = Solver::Scheme::symplectic) {
     typename Solver::Options o;
+    o.scheme = scheme;
     o.sph.dx = 0.01;
     const double depth = 0.4, width = 0.2;
     o.max_velocity = std::sqrt(2 * 9.81 * depth);
     o.alpha = 0.1;
     o.delta = 0.1;
     const auto e = settle<Solver>(o, width, depth, 1.5);
-    std::printf("WCSPH (%s) hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
+    std::printf("WCSPH (%s, %s) hydrostatic, 40 particles deep, t = 1.5 s: max pressure error %.3e rho g H (tol 2e-2), "
                 "max speed %.3e sqrt(gH) at t_end and %.3e over the last quarter (target 1e-3), deepest wall penetration "
                 "%.3e m (tol 0)\n",
-                kernel, e.pressure, e.speed, e.late_speed, e.penetration);
+                kernel, scheme == Solver::Scheme::verlet ? "Verlet" : "symplectic", e.pressure, e.speed, e.late_speed, e.penetration);
     return e;
 }
 
@@ -115,6 +116,16 @@ TEST_CASE("WCSPH hydrostatic tank with the quintic spline: pressure within 2 % a
     CHECK(e.pressure < 0.02);
     CHECK(e.speed < 1e-3);
     CHECK(e.late_speed < 1e-3);
+    CHECK(e.penetration <= 0.0);
+}
+
+// The cubic spline's tank with Verlet time stepping (one rate evaluation per step instead of the
+// symplectic scheme's two): the same pressure and wall criteria.
+TEST_CASE("WCSPH hydrostatic tank with Verlet time stepping: pressure is rho g (H - y) and no particle enters a wall",
+          "[validation][wcsph]") {
+    using Solver = shoal::WCSPH<2>;
+    const auto e = wcsph_settle<Solver>("cubic", Solver::Scheme::verlet);
+    CHECK(e.pressure < 0.02);
     CHECK(e.penetration <= 0.0);
 }
 

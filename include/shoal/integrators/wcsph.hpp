@@ -11,8 +11,13 @@
 /// equation of state \f$ P = B((\rho/\rho_0)^\gamma - 1) \f$, \f$ B = c_0^2\rho_0/\gamma \f$
 /// (Monaghan 1994, J. Comput. Phys. 110). Walls: the same particles as in ISPH, with pressure
 /// extrapolated from the fluid (Adami, Hu & Adams 2012) and density from the inverse equation
-/// of state. Time integration: the symplectic predictor-corrector of DualSPHysics (Crespo et
-/// al. 2015, Comput. Phys. Commun. 187), two rate evaluations per step.
+/// of state. Time integration (`Options::scheme`, both as in DualSPHysics, Crespo et al. 2015,
+/// Comput. Phys. Commun. 187): the symplectic predictor-corrector, two rate evaluations per step
+/// (default), or Verlet, one: \f$ v^{n+1} = v^{n-1} + 2\Delta t\, a^n \f$,
+/// \f$ \rho^{n+1} = \rho^{n-1} + 2\Delta t\, D^n \f$, \f$ r^{n+1} = r^n + \Delta t\, v^n +
+/// \tfrac12\Delta t^2 a^n \f$, with an Euler step (\f$ v^{n+1} = v^n + \Delta t\, a^n \f$, the same
+/// for \f$ \rho \f$) every `verlet_euler_every` steps and on the first, which keeps the leapfrog's
+/// even and odd steps from drifting apart (Monaghan 1994).
 ///
 /// Several phases (`Rheology = Phases<...>`, rheology/phases.hpp): each phase has its own
 /// rho0 and Tait stiffness \f$ B_k = c_0^2\rho_{0,k}/\gamma \f$ (one c0); continuity takes the
@@ -65,6 +70,9 @@ public:
     /// pass over the pairs instead of two; the viscous policy's `pair_term`).
     static constexpr bool fused_viscosity = Rheology::is_newtonian && requires { requires Viscous::has_pair_term; };
 
+    /// Time integration (see the file comment).
+    enum class Scheme : unsigned char { symplectic, verlet };
+
     struct Options {
         SphParameters<Dim, Scalar> sph{};
         Rheology rheology{};
@@ -75,6 +83,8 @@ public:
         double alpha = 0.02;      ///< artificial viscosity
         double delta = 0.1;       ///< density diffusion (0: off)
         double cfl = 0.2;         ///< dt <= cfl h / (c0 + |v|max)
+        Scheme scheme = Scheme::symplectic;
+        int verlet_euler_every = 40;  ///< Verlet: every this many steps an Euler step
 
         [[nodiscard]] double c0() const { return sound_speed > 0 ? sound_speed : 10 * max_velocity; }
         void validate() const {
@@ -89,6 +99,7 @@ public:
             require_in_range("alpha", alpha, 0.0, 2.0);
             require_in_range("delta", delta, 0.0, 1.0);
             require_in_range("cfl", cfl, 1e-6, 1.0);
+            require_in_range("verlet_euler_every", verlet_euler_every, 1, 1000);
         }
     };
 
@@ -156,10 +167,15 @@ public:
         return l;
     }
 
-    /// \brief One symplectic step: half-step predictor, rates at the midpoint, corrector.
+    /// \brief One step of the chosen scheme (symplectic: half-step predictor, rates at the
+    /// midpoint, corrector; Verlet: one rate evaluation).
     void step(state_type& state, double dt_in) {
         auto& p = state.particles;
         if (!initialised_) initialise(state);
+        if (options_.scheme == Scheme::verlet) {
+            verlet_step(state, dt_in);
+            return;
+        }
         const auto dt = static_cast<Scalar>(dt_in);
         const std::size_t n = p.size();
         auto x = p[field::position];
@@ -238,6 +254,39 @@ public:
     }
 
 private:
+    // Verlet: the fields *_old hold step n-1 (see the file comment).
+    void verlet_step(state_type& state, double dt_in) {
+        auto& p = state.particles;
+        const auto dt = static_cast<Scalar>(dt_in);
+        auto x = p[field::position];
+        auto v = p[field::velocity];
+        auto rho = p[field::density];
+        auto x_old = p[field::position_old];
+        auto v_old = p[field::velocity_old];
+        auto rho_old = p[field::density_old];
+        const auto a = p[field::acceleration];
+        const auto drho = p[field::density_rate];
+        set_boundary_velocity(p, state.time, dt_in);
+        compute_rates(p);
+        const bool euler = state.step % static_cast<std::size_t>(options_.verlet_euler_every) == 0;
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+            x_old[i] = x[i];
+            if (!is_fluid_[i]) return;
+            const vec_type v_now = v[i];
+            const Scalar rho_now = rho[i];
+            x[i] = hood_.domain().wrap(vec_type(x[i] + dt * v_now + (Scalar(0.5) * dt * dt) * a[i]));
+            v[i] = (euler ? v_now : v_old[i]) + (euler ? dt : Scalar(2) * dt) * a[i];
+            rho[i] = (euler ? rho_now : rho_old[i]) + (euler ? dt : Scalar(2) * dt) * drho[i];
+            v_old[i] = v_now;
+            rho_old[i] = rho_now;
+        });
+        move_boundaries(p, state.time, dt_in, 1.0);
+        set_boundary_velocity(p, state.time + dt_in, dt_in);
+        update_fluid_pressure(p);
+        state.time += dt_in;
+        ++state.step;
+    }
+
     // (rho/rho0)^gamma: by repeated squaring for an integer gamma (the usual 7), else std::pow.
     [[nodiscard]] Scalar tait_power(Scalar ratio) const {
         if (integer_gamma_ == 0) return static_cast<Scalar>(std::pow(ratio, options_.gamma));
