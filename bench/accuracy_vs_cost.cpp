@@ -5,7 +5,8 @@
 //               error = max |Z_sim - Z_exp| / Z_exp of the surge front against their Table 2.
 //   poiseuille  start-up flow between plates 1 mm apart (F = 2e-4 m/s^2, nu = 1e-6 m^2/s) to
 //               t = 0.2 s; error = relative L2 error of u against the series solution.
-// Choices: solver (wcsph, isph = ConsistentISPH, isph-paper = the paper's composition), kernel,
+// Choices: solver (wcsph, wcsph-verlet = WCSPH with Verlet time stepping, isph = ConsistentISPH,
+// isph-paper = the paper's composition), kernel,
 // h/dx, resolution (a/dx or particles across), PPE tolerance, implicit (BiCGSTAB) or explicit
 // (Jacobi relaxation) pressure, fixed dt (the paper's 2e-5 s) or adaptive, float or double.
 // The grid varies one choice at a time around each solver's default, plus a resolution sweep
@@ -67,6 +68,8 @@ void set_common(typename Solver::Options& o, const Config& c) {
     using S = decltype(o.sph.dx);
     o.sph.h_over_dx = static_cast<S>(c.h_over_dx);
     if constexpr (requires { o.pressure.tolerance; }) o.pressure.tolerance = c.ppe_tolerance;
+    if constexpr (requires { o.scheme; })
+        if (c.solver == "wcsph-verlet") o.scheme = decltype(o.scheme)::verlet;
 }
 
 shoal::RunOptions run_options(const Config& c, double t_end) {
@@ -158,7 +161,7 @@ const char* default_kernel(const std::string& solver) { return solver == "isph" 
 template <class F>
 Outcome with_solver(const Config& c, F&& f) {
     auto by_solver = [&]<class S, template <int, class> class K>() -> Outcome {
-        if (c.solver == "wcsph") return f.template operator()<shoal::WCSPH<2, S, K>>();
+        if (c.solver == "wcsph" || c.solver == "wcsph-verlet") return f.template operator()<shoal::WCSPH<2, S, K>>();
         if (c.solver == "isph-paper") return f.template operator()<shoal::ThreeStepISPH<2, S, K>>();
         return f.template operator()<shoal::ConsistentISPH<2, S, K>>();
     };
@@ -166,7 +169,7 @@ Outcome with_solver(const Config& c, F&& f) {
     if (default_kernel_only && c.kernel != default_kernel(c.solver))
         throw shoal::invalid_argument("accuracy_vs_cost: float and explicit-pressure runs use the solver's default kernel");
     if (c.pressure == "explicit") {
-        if (c.solver == "wcsph" || c.scalar != "double") throw shoal::invalid_argument("accuracy_vs_cost: explicit pressure is built for ISPH, double");
+        if (c.solver.starts_with("wcsph") || c.scalar != "double") throw shoal::invalid_argument("accuracy_vs_cost: explicit pressure is built for ISPH, double");
         if (c.solver == "isph-paper") return f.template operator()<ExplicitPaperISPH<2, double, shoal::CubicSpline>>();
         return f.template operator()<ExplicitISPH<2, double, shoal::QuinticSpline>>();
     }
@@ -201,7 +204,7 @@ std::vector<Config> grid(bool reduced) {
     for (const std::string problem : {"dam_break", "poiseuille"}) {
         const std::vector<int> resolutions = reduced ? std::vector<int>{10} : std::vector<int>{10, 20, 40};
         const int middle = reduced ? 10 : 20, coarse = 10;
-        for (const std::string solver : {"wcsph", "isph", "isph-paper"}) {
+        for (const std::string solver : {"wcsph", "wcsph-verlet", "isph", "isph-paper"}) {
             if (reduced && solver == "isph-paper") continue;
             const Config base{.problem = problem, .solver = solver, .kernel = default_kernel(solver), .resolution = middle};
             for (int r : resolutions) {
@@ -209,6 +212,7 @@ std::vector<Config> grid(bool reduced) {
                 c.resolution = r;
                 out.push_back(c);
             }
+            if (solver == "wcsph-verlet") continue;  // WCSPH's other time scheme: the resolution sweep only
             for (const std::string kernel : {"cubic", "wendland-c2", "wendland-c4", "quintic"}) {
                 if (kernel == base.kernel || (reduced && kernel != "wendland-c2")) continue;
                 Config c = base;
@@ -232,7 +236,7 @@ std::vector<Config> grid(bool reduced) {
                 c.dt = 2e-5;
                 out.push_back(c);
             }
-            if (solver == "wcsph") continue;
+            if (solver.starts_with("wcsph")) continue;
             for (double tol : {1e-3, 1e-4, 1e-8}) {
                 if (reduced && tol != 1e-3) continue;
                 Config c = base;

@@ -24,12 +24,12 @@ ERROR_NAME = {
     "dam_break": "max relative front error vs Martin & Moyce (T <= 3)",
     "poiseuille": "relative L2 error of u vs the series (t = 0.2 s)",
 }
-MARKERS = {"wcsph": "o", "isph": "s", "isph-paper": "^"}
+MARKERS = {"wcsph": "o", "wcsph-verlet": "D", "isph": "s", "isph-paper": "^"}
 
 
 def label(r):
     parts = [r["solver"], r["kernel"], f"h/dx {r['h_over_dx']}", f"res {r['resolution']}"]
-    if r["solver"] != "wcsph":
+    if not r["solver"].startswith("wcsph"):
         parts.append("explicit pressure" if r["pressure"] == "explicit" else f"tol {r['ppe_tolerance']}")
     parts.append("dt " + r["dt"])
     parts.append(r["scalar"])
@@ -68,7 +68,7 @@ def main():
           "reproduce with `build/bench/accuracy_vs_cost --out DIR` (the full grid) or `--grid reduced` (what CI runs). "
           f"Wall time is the run alone (set-up excluded), {rows[0]['threads']} OpenMP thread(s). "
           "Errors are fractions (0.05 = 5 %). The grid varies one choice at a time around each solver's default "
-          "(wcsph: cubic spline; isph: ConsistentISPH, quintic; isph-paper: the paper's composition, cubic; all h/dx = 1.3, "
+          "(wcsph: cubic spline, symplectic time stepping; wcsph-verlet: the same with Verlet time stepping; isph: ConsistentISPH, quintic; isph-paper: the paper's composition, cubic; all h/dx = 1.3, "
           "PPE tolerance 1e-6, adaptive dt, double) and runs each default at three resolutions. "
           f"Picture: [{png_path.name}]({png_path.name}).", ""]
     for ax, problem in zip(axes[0], problems):

@@ -97,18 +97,21 @@ TEST_CASE("a fixed dt above the stability limits is refused unless forced", "[is
     auto state = still_tank<Solver>(o, 0.2, 0.2);
     Solver solver(o);
     const shoal::TimeStepLimits limits = solver.limits(state);
-    CHECK(limits.binding() == "body-force");  // at rest, 0.25 sqrt(h/g) binds
+    // At rest the pressure limit binds: 0.4 h / sqrt(g H), H the fluid's height (0.2 m - dx
+    // between the lowest and highest particle centres), below the body-force limit 0.25 sqrt(h/g).
+    CHECK(limits.binding() == "CFL");
+    CHECK(limits.cfl == Approx(0.4 * o.sph.h() / std::sqrt(9.81 * (0.2 - o.sph.dx))));
     CHECK(limits.body_force == Approx(0.25 * std::sqrt(o.sph.h() / 9.81)));
     const double too_big = 2 * limits.smallest();
     CHECK_THROWS_WITH(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big}, limits),
-                      Contains("'dt'") && Contains("body-force"));
+                      Contains("'dt'") && Contains("CFL"));
     CHECK(shoal::choose_time_step(shoal::FixedTimeStep{.dt = too_big, .force = true}, limits) == too_big);
     CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{}, limits) == limits.smallest());
     CHECK_THROWS_AS(shoal::choose_time_step(shoal::FixedTimeStep{.dt = -1}, limits), shoal::invalid_argument);
     // A collapsing adaptive step (below min_dt) is a numerical failure that names the binding limit.
     CHECK_THROWS_AS(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 2 * limits.smallest()}, limits), shoal::numerical_failure);
     CHECK_THROWS_WITH(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 2 * limits.smallest()}, limits),
-                      Contains("collapsed") && Contains("body-force"));
+                      Contains("collapsed") && Contains("CFL"));
     CHECK(shoal::choose_time_step(shoal::AdaptiveTimeStep{.min_dt = 0.5 * limits.smallest()}, limits) == limits.smallest());
     CHECK_THROWS_AS(shoal::choose_time_step(shoal::AdaptiveTimeStep{.max_dt = 1, .min_dt = 2}, limits), shoal::invalid_argument);
 }

@@ -5,6 +5,7 @@
 // outside the tank.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -14,6 +15,7 @@
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
+#include "shoal/scenes/lattice.hpp"
 
 namespace {
 
@@ -180,4 +182,34 @@ TEST_CASE("a single particle falls under gravity onto a wall: analytic until con
                 "%.4f m above the floor face (face at 0; penetration would be < 0)\n", worst_free_fall, lowest);
     CHECK(worst_free_fall < 1e-9);
     CHECK(lowest > 0.0);
+}
+
+// The adaptive dt of ISPH on a still tank from rest (0.4 m x 0.4 m, 40 steps): before the
+// pressure limit (ThreeStepISPH::Options::pressure_cfl) the first steps took the body-force
+// limit 0.25 sqrt(h/g), 9.1e-3 s at dx = 0.01 m, above where this tank is unstable (5e-3 s:
+// docs/isph_status.md, session 11), and the tank blew up (1-7 m/s within 20 steps).
+TEST_CASE("ISPH still tank from rest with the adaptive dt stays still at dx = 0.02 to 0.005 m", "[validation][stability]") {
+    using Solver = shoal::ConsistentISPH<2, double, shoal::CubicSpline>;
+    using V = shoal::Vec<double, 2>;
+    for (const double dx : {0.02, 0.01, 0.005}) {
+        Solver::Options o;
+        o.sph.dx = dx;
+        Solver::state_type state;
+        shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, 0.4), dx, o.sph.rho0);
+        shoal::add_wall_box(state.particles, V(0, 0), V(0.4, 0.5), dx, shoal::wall_layers_for<Solver::kernel_type>(o.sph.h_over_dx),
+                            o.sph.rho0, true);
+        Solver solver(o);
+        double vmax = 0, dt_first = 0;
+        for (int k = 0; k < 40; ++k) {
+            const double dt = shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
+            if (k == 0) dt_first = dt;
+            solver.step(state, dt);
+        }
+        for (std::size_t i = 0; i < state.particles.size(); ++i)
+            if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid)
+                vmax = std::max(vmax, static_cast<double>(state.particles[shoal::field::velocity][i].norm()));
+        std::printf("ISPH still tank, dx = %g m, adaptive dt (first %.2e s), 40 steps to t = %.3f s: max speed %.2e m/s (tol 1e-2)\n", dx,
+                    dt_first, state.time, vmax);
+        CHECK(vmax < 1e-2);
+    }
 }

@@ -113,6 +113,11 @@ public:
         Shifting shifting{};
         Laplacian laplacian{};
         double cfl = 0.2;  ///< C in dt <= C h / |V|max
+        /// C_p in dt <= C_p h / sqrt(P_max / rho): the wall coupling makes a still tank unstable
+        /// above dt = (0.69-0.76) h / sqrt(g H) (measured, ConsistentISPH, cubic spline, depth H =
+        /// 0.4-1.6 m, dx = 0.005-0.02 m), a limit that the body-force one (0.25 sqrt(h/g)) misses
+        /// at fine dx; 0.4 keeps a margin.
+        double pressure_cfl = 0.4;
         void validate() const {
             sph.validate();
             PhaseTable<Rheology>{rheology, sph.rho0}.validate();
@@ -123,6 +128,7 @@ public:
             shifting.validate();
             laplacian.validate();
             require_in_range("cfl", cfl, 1e-6, 1.0);
+            require_in_range("pressure_cfl", pressure_cfl, 1e-6, 1.0);
         }
     };
 
@@ -140,12 +146,24 @@ public:
     [[nodiscard]] TimeStepLimits limits(const state_type& state) const {
         const auto& p = state.particles;
         const Scalar h = options_.sph.h();
-        double vmax = 0;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            if (detail::is_fluid(p, i)) vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
+        const vec_type g = options_.sph.gravity;
+        const double g_norm = g.norm();
+        double vmax = 0, p_over_rho = 0, lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (!detail::is_fluid(p, i)) continue;
+            vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
+            p_over_rho = std::max(p_over_rho, static_cast<double>(p[field::pressure][i] / p[field::density][i]));
+            const double height = g_norm > 0 ? -static_cast<double>(p[field::position][i].dot(g)) / g_norm : 0.0;
+            lowest = std::min(lowest, height);
+            highest = std::max(highest, height);
+        }
         for (const auto& body : moving_) vmax = std::max(vmax, static_cast<double>(body.velocity(state.time).norm()));
         TimeStepLimits l;
         if (vmax > 0) l.cfl = options_.cfl * h / vmax;
+        // The pressure field's speed sqrt(P/rho): the largest fluid P/rho, or before the first
+        // solve (no pressure yet) |g| times the fluid's height along g.
+        if (p_over_rho <= 0 && highest > lowest) p_over_rho = g_norm * (highest - lowest);
+        if (p_over_rho > 0) l.cfl = std::min(l.cfl, options_.pressure_cfl * h / std::sqrt(p_over_rho));
         // The laws' bounds over all shear rates (the paper's Cross law: 1000 mu_B).
         if constexpr (!Viscous::implicit) l.viscous = phases().viscous_limit(h);
         l.body_force = body_force_limit(h, options_.sph.gravity.norm());
