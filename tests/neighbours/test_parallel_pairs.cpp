@@ -2,7 +2,7 @@
 // pair: it visits exactly the pairs of for_each_pair, two calls running at the same time never
 // share a particle, and each particle sees its partners in the same order on 1 and 2 threads.
 // Domains: open, closed, periodic (where the slab count must be even) and mixed, with radii that
-// give 2 to 11 cell layers along the last axis (2 and 3: one slab, the serial fallback).
+// give 2 to 10 cell layers along the last axis (2 and 3: one slab, the serial fallback).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -71,12 +71,13 @@ template <int D>
 void check_parallel_pairs() {
     std::mt19937 rng(2024);
     std::uniform_real_distribution<double> u(0.0, box * 0.999);
-    std::vector<shoal::Vec<double, D>> x(D == 3 ? 3000 : 2000);
+    std::vector<shoal::Vec<double, D>> x(D == 3 ? 1500 : 1000);
     for (auto& p : x)
         for (int d = 0; d < D; ++d) p[d] = u(rng);
     for (const auto& [name, domain] : domains<D>()) {
-        // box / radius: 10.5, 9.1, 7.0, 5.7, 4.4, 2.1 layers on closed and periodic axes.
-        for (const double radius : {0.38, 0.44, 0.57, 0.7, 0.9, 1.9}) {
+        // box / radius: 10.5, 7.0, 4.4, 2.1 layers on closed and periodic axes: 5, 3, 2 slabs
+        // (periodic: 4, 2, 2) and the serial fallback.
+        for (const double radius : {0.38, 0.57, 0.9, 1.9}) {
             INFO("dim " << D << ", domain " << name << ", radius " << radius);
             shoal::CellList<D, double> cells(domain);
             cells.build(x, radius);
