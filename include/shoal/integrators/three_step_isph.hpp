@@ -152,7 +152,7 @@ public:
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (!detail::is_fluid(p, i)) continue;
             vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
-            p_over_rho = std::max(p_over_rho, static_cast<double>(p[field::pressure][i] / p[field::density][i]));
+            if (p[field::density][i] > 0) p_over_rho = std::max(p_over_rho, static_cast<double>(p[field::pressure][i] / p[field::density][i]));
             const double height = g_norm > 0 ? -static_cast<double>(p[field::position][i].dot(g)) / g_norm : 0.0;
             lowest = std::min(lowest, height);
             highest = std::max(highest, height);
