@@ -47,10 +47,8 @@ using StandardSPH = shoal::WCSPH<D, S>;
 // The validated composition with the previous default preconditioner (IncompleteLUT) instead of
 // SurfaceBlockAMG, for an A/B of the pressure solve.
 template <int D, class S>
-using ValidatedISPHWithILUT = shoal::ThreeStepISPH<D, S, shoal::QuinticSpline, shoal::CellList, shoal::Newtonian,
-                                                   shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>, shoal::MorrisViscosity,
-                                                   shoal::StabilisedSource, shoal::DensityRatioSurface, shoal::NoShifting,
-                                                   shoal::ConsistentLaplacian>;
+using ValidatedISPHWithILUT =
+    shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, shoal::MorrisViscosity, shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>>;
 
 // WCSPH with Verlet time stepping (one rate evaluation per step instead of the symplectic two).
 template <int D, class S>

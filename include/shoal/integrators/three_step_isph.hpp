@@ -709,10 +709,11 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// flags above, the quintic spline (with the cubic spline the square starting lattice
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
 /// (the paper's stress divergence leaves odd-even velocity modes undamped). The pressure system is
-/// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows.
+/// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
+/// by default (`PressureSolver`).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
-          class Viscous = MorrisViscosity>
-using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, EigenBiCGSTAB<SurfaceBlockAMG>, Viscous,
+          class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>>
+using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, PressureSolver, Viscous,
                                      StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian>;
 
 }  // namespace shoal

@@ -211,11 +211,7 @@ public:
             const Scalar eps = -drho[i] / rho[i] * dt;
             rho[i] = rho_old[i] * (Scalar(2) - eps) / (Scalar(2) + eps);
         });
-        move_boundaries(p, state.time, dt_in, 1.0);
-        set_boundary_velocity(p, state.time + dt_in, dt_in);
-        update_fluid_pressure(p);
-        state.time += dt_in;
-        ++state.step;
+        finish_step(state, dt_in);
     }
 
     void initialise(state_type& state) {
@@ -280,9 +276,15 @@ private:
             v_old[i] = v_now;
             rho_old[i] = rho_now;
         });
-        move_boundaries(p, state.time, dt_in, 1.0);
-        set_boundary_velocity(p, state.time + dt_in, dt_in);
-        update_fluid_pressure(p);
+        finish_step(state, dt_in);
+    }
+
+    // The end of a step of either scheme: boundaries to t + dt, fluid pressure from the new
+    // density, the clock.
+    void finish_step(state_type& state, double dt_in) {
+        move_boundaries(state.particles, state.time, dt_in, 1.0);
+        set_boundary_velocity(state.particles, state.time + dt_in, dt_in);
+        update_fluid_pressure(state.particles);
         state.time += dt_in;
         ++state.step;
     }

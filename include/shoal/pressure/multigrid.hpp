@@ -70,15 +70,15 @@ public:
                 info_ = Eigen::NumericalIssue;
                 return *this;
             }
-            level.omega = S(4) / (S(3) * lambda_max(level.A, level.inv_diag));
             const auto n = level.A.rows();
             int aggregates = 0;
             std::vector<int> agg;
             if (n > coarse_size && l + 1 < max_levels) agg = aggregate(level.A, theta, aggregates);
             if (agg.empty() || aggregates >= n * 9 / 10) {  // small enough, or no longer coarsening
-                levels_.push_back(std::move(level));
+                levels_.push_back(std::move(level));         // the coarsest level: a direct solve, no omega
                 break;
             }
+            level.omega = S(4) / (S(3) * lambda_max(level.A, level.inv_diag));
             level.P = smoothed_prolongator(level, agg, aggregates);
             level.R = level.P.transpose();
             current = level.R * (level.A * level.P);
@@ -96,7 +96,6 @@ public:
     }
     Eigen::ComputationInfo info() const { return info_; }
     std::size_t level_count() const { return levels_.size(); }
-    Eigen::Index level_size(std::size_t l) const { return levels_[l].A.rows(); }
 
 private:
     struct Level {
@@ -293,7 +292,6 @@ public:
     }
     Eigen::ComputationInfo info() const { return info_; }
     std::size_t block_size() const { return block_.size(); }
-    const AggregationAMG<S>& multigrid() const { return amg_; }
 
 private:
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
