@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <random>
 #include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "shoal/integrators/sph_common.hpp"
 #include "shoal/kernels/cubic_spline.hpp"
@@ -109,4 +112,66 @@ TEST_CASE("fluid at rest: shear rate exactly zero and the zero-shear viscosity, 
     const double gamma_dot = shoal::shear_rate(shoal::strain_rate(shoal::Mat<double, 2>::Zero().eval()));
     CHECK(gamma_dot == 0.0);
     CHECK(law.viscosity(gamma_dot) == Approx(1000 * 0.1));
+}
+
+namespace {
+
+// Largest relative difference between velocity_gradients (each pair once) and velocity_gradient
+// (one particle's gather) over the particles that take part, on a jittered 2D box with a
+// non-linear velocity field; only particles with x < 0.7 take part.
+template <class Correction>
+double pairwise_vs_gather(int threads) {
+    using V = shoal::Vec<double, 2>;
+    using M = shoal::Mat<double, 2>;
+    const double dx = 0.02, h = 1.3 * dx, rho0 = 1000;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-0.25 * dx, 0.25 * dx);
+    std::vector<V> x;
+    for (int a = 0; a < 50; ++a)
+        for (int b = 0; b < 50; ++b) x.push_back(V((a + 0.5) * dx + u(rng), (b + 0.5) * dx + u(rng)));
+    const std::size_t n = x.size();
+    std::vector<double> mass(n), rho(n);
+    std::vector<V> v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        mass[i] = rho0 * dx * dx * (1 + 0.1 * std::sin(7.0 * i));
+        rho[i] = rho0 * (1 + 0.02 * std::cos(3.0 * i));
+        v[i] = V(std::sin(3 * x[i][1]) + x[i][0] * x[i][0], std::cos(2 * x[i][0]) * x[i][1]);
+    }
+    shoal::Neighbourhood<2, double, shoal::CubicSpline<2>, shoal::CellList<2>> hood(h, {});
+    hood.update(x);
+    auto takes_part = [&](std::size_t j) { return x[j][0] < 0.7; };
+    std::vector<M> grad, moment;
+#ifdef _OPENMP
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#endif
+    shoal::velocity_gradients(hood, std::span<const double>(mass), std::span<const V>(v), std::span<const double>(rho), takes_part,
+                              Correction{}, grad, moment);
+#ifdef _OPENMP
+    omp_set_num_threads(saved);
+#else
+    (void)threads;
+#endif
+    double worst = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!takes_part(i)) continue;
+        const M G = shoal::velocity_gradient<Correction>(hood, i, std::span<const double>(mass), std::span<const V>(v),
+                                                         std::span<const double>(rho), takes_part);
+        worst = std::max(worst, (grad[i] - G).norm() / G.norm());
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("velocity gradients each pair once equal the per-particle gather to round-off", "[operators][rheology]") {
+    for (int threads : {1, 2}) {
+        const double corrected = pairwise_vs_gather<shoal::KernelGradientCorrection>(threads);
+        const double plain = pairwise_vs_gather<shoal::NoGradientCorrection>(threads);
+        std::printf("velocity_gradients vs velocity_gradient, %d thread(s): largest relative difference %.2e (corrected), "
+                    "%.2e (plain); tol 1e-12\n",
+                    threads, corrected, plain);
+        CHECK(corrected < 1e-12);
+        CHECK(plain < 1e-12);
+    }
 }

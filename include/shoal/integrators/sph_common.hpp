@@ -188,12 +188,14 @@ struct WallState {
     std::vector<Scalar> weight_sum;      ///< sum_f W_wf (0: no fluid near)
     std::vector<vec_type> ghost_velocity;
     std::vector<Scalar> hydrostatic;     ///< (g - a_w) . sum_f rho_f r_wf W_wf / sum_f W_wf, Pa
+    std::vector<Scalar> fluid_pressure;  ///< sum_f p_f W_wf / sum_f W_wf, Pa (the particles' pressure field)
     std::vector<vec_type> acceleration;  ///< a_w of each particle (moving boundaries)
 
     void resize(std::size_t n) {
         weight_sum.assign(n, Scalar(0));
         ghost_velocity.assign(n, vec_type::Zero());
         hydrostatic.assign(n, Scalar(0));
+        fluid_pressure.assign(n, Scalar(0));
         acceleration.resize(n, vec_type::Zero());
     }
 };
@@ -232,33 +234,38 @@ void check_phases(const P& particles, std::size_t count) {
 
 }  // namespace detail
 
-/// \brief Computes the Shepard means over fluid neighbours of every wall particle;
+/// \brief Computes the Shepard means over fluid neighbours of every wall particle (velocity,
+/// pressure, hydrostatic term);
 /// `rho_fluid` is the density used for fluid particles in the hydrostatic term.
 template <class Hood, class P, int Dim, class Scalar>
 void update_wall_state(const Hood& hood, const P& particles, const SphParameters<Dim, Scalar>& params,
                        std::span<const Scalar> rho_fluid, WallState<Dim, Scalar>& walls) {
     const auto kind = particles[field::kind];
     const auto v = particles[field::velocity];
+    const auto pressure = particles[field::pressure];
     walls.resize(particles.size());
     const auto n = particles.size();
     Hood::parallel_for(n, [&](std::size_t w) {
         if (kind[w] != ParticleKind::wall) return;
-        Scalar wsum = 0;
+        Scalar wsum = 0, psum = 0;
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero(), hsum = Vec<Scalar, Dim>::Zero();
         hood.search().for_each_neighbour(w, [&](std::size_t f, const Vec<Scalar, Dim>& rwf, Scalar r2) {
             if (kind[f] != ParticleKind::fluid) return;
             const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
             wsum += W;
             vsum += W * v[f];
+            psum += W * pressure[f];
             hsum += rho_fluid[f] * W * rwf;
         });
         walls.weight_sum[w] = wsum;
         if (wsum > Scalar(0)) {
             walls.ghost_velocity[w] = Scalar(2) * v[w] - vsum / wsum;
             walls.hydrostatic[w] = (params.gravity - walls.acceleration[w]).dot(hsum) / wsum;
+            walls.fluid_pressure[w] = psum / wsum;
         } else {
             walls.ghost_velocity[w] = v[w];
             walls.hydrostatic[w] = Scalar(0);
+            walls.fluid_pressure[w] = Scalar(0);
         }
     });
 }

@@ -436,6 +436,22 @@ private:
                     });
                 consistent_rows_[i] = near;
             });
+            // The particles whose gradient rows the consistent rows reach (a consistent row and
+            // its fluid neighbours) keep their neighbours and kernel gradients (below).
+            gradient_row_start_.assign(n + 1, 0);
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                if (!is_fluid_[i]) return;
+                bool needed = consistent_rows_[i] != 0;
+                std::uint32_t count = 0;
+                hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                    needed = needed || consistent_rows_[j] != 0;
+                    ++count;
+                });
+                if (needed) gradient_row_start_[i + 1] = count;
+            });
+            for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] += gradient_row_start_[i];
+            gradient_row_col_.resize(gradient_row_start_[n]);
+            gradient_row_grad_.resize(gradient_row_start_[n]);
         }
         if constexpr (Source::needs_velocity_divergence) {
             // MorrisLaplacian: a wall enters div V** with u_w(t) + g dt, because the wall rows'
@@ -470,10 +486,16 @@ private:
             // and div_i(u) = d_i . u_i - sum_j div_weight(i,j) grad W_ij . u_j with d_i = sum_j div_weight(i,j) grad W_ij.
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 vec_type c = vec_type::Zero(), d = vec_type::Zero();
+                const bool keep = gradient_row_start_[i + 1] > gradient_row_start_[i];
+                std::size_t slot = gradient_row_start_[i];
                 if (is_fluid_[i])
                     hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
                         c += grad_self_weight(m, i, j) * g;
                         d += div_weight(m, i, j) * g;
+                        if (keep) {
+                            gradient_row_col_[slot] = static_cast<std::uint32_t>(j);
+                            gradient_row_grad_[slot++] = g;
+                        }
                     });
                 grad_self_[i] = c;
                 div_self_[i] = d;
@@ -638,19 +660,21 @@ private:
         }
         const Scalar weight = Scalar(1) - lambda;
         const vec_type d_i = weight * div_self_[i];
+        // The neighbours and kernel gradients of a gradient row, kept by solve_pressure in
+        // for_each_neighbour's order (so the sums are those of a fresh neighbour sweep).
+        auto for_each_in_gradient_row = [&](std::size_t of, auto&& f) {
+            for (std::size_t s = gradient_row_start_[of]; s < gradient_row_start_[of + 1]; ++s)
+                f(static_cast<std::size_t>(gradient_row_col_[s]), gradient_row_grad_[s]);
+        };
         // d_i . G_i
         add(i, d_i.dot(grad_self_[i]));
-        hood_.for_each_neighbour(i, [&](std::size_t k, const vec_type&, Scalar, const vec_type& g) {
-            add(k, grad_weight(m, i, k) * d_i.dot(g));
-        });
+        for_each_in_gradient_row(i, [&](std::size_t k, const vec_type& g) { add(k, grad_weight(m, i, k) * d_i.dot(g)); });
         // -sum_j div_weight(i,j) grad W_ij . G_j over moving (fluid) neighbours j
-        hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& gij) {
+        for_each_in_gradient_row(i, [&](std::size_t j, const vec_type& gij) {
             if (!is_fluid_[j]) return;
             const vec_type w = weight * div_weight(m, i, j) * gij;
             add(j, -w.dot(grad_self_[j]));
-            hood_.for_each_neighbour(j, [&](std::size_t k, const vec_type&, Scalar, const vec_type& gjk) {
-                add(k, -grad_weight(m, j, k) * w.dot(gjk));
-            });
+            for_each_in_gradient_row(j, [&](std::size_t k, const vec_type& gjk) { add(k, -grad_weight(m, j, k) * w.dot(gjk)); });
         });
         std::sort(touched.begin(), touched.end());
         for (std::size_t col : touched) {
@@ -693,6 +717,11 @@ private:
     std::vector<std::ptrdiff_t> unknown_of_;
     std::vector<unsigned char> wall_released_, consistent_rows_;
     std::vector<std::size_t> particle_of_;
+    // ConsistentLaplacian: the neighbours (CSR) and kernel gradients of the particles whose
+    // gradient rows enter consistent PPE rows; a two-ring row then evaluates no kernel.
+    std::vector<std::size_t> gradient_row_start_;
+    std::vector<std::uint32_t> gradient_row_col_;
+    std::vector<vec_type> gradient_row_grad_;
 };
 
 /// \brief Free-surface flags of ConsistentISPH: the density ratio (the paper's rho*/rho0 < 0.98)

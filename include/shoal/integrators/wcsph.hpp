@@ -26,6 +26,7 @@
 /// only (Colagrossi & Landrini 2003, J. Comput. Phys. 191), and viscosities meet by their harmonic mean.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -66,9 +67,10 @@ public:
     static constexpr int dim = Dim;
     static constexpr const char* name = "wcsph";
     static constexpr bool multiphase = phase_count_v<Rheology> > 1;
-    /// A Newtonian scene with Morris's viscous term adds it inside the pressure pair loop (one
-    /// pass over the pairs instead of two; the viscous policy's `pair_term`).
-    static constexpr bool fused_viscosity = Rheology::is_newtonian && requires { requires Viscous::has_pair_term; };
+    /// With Morris's viscous term the pressure pair loop adds it too (the viscous policy's
+    /// `pair_term`): one pass over the pairs, plus, for a shear-dependent law, one before it for
+    /// the particles' viscosities (velocity gradients, each pair once).
+    static constexpr bool fused_viscosity = requires { requires Viscous::has_pair_term; };
 
     /// Time integration (see the file comment).
     enum class Scheme : unsigned char { symplectic, verlet };
@@ -233,7 +235,11 @@ public:
             if (is_fluid_[i]) p[field::pressure][i] = pressure_of(p[field::density][i], phase_[i]);
         viscous_velocity_.assign(n, vec_type::Zero());
         walls_.resize(n);
-        inverse_gamma_ = static_cast<Scalar>(1.0 / options_.gamma);
+        double coefficient = 1;  // C(1/gamma, n), n = 1..8
+        for (std::size_t k = 0; k < binomial_.size(); ++k) {
+            coefficient *= (1.0 / options_.gamma - static_cast<double>(k)) / static_cast<double>(k + 1);
+            binomial_[k] = static_cast<Scalar>(coefficient);
+        }
         const PhaseTable<Rheology> table{options_.rheology, options_.sph.rho0};
         phase_mu_.resize(phase_count_v<Rheology>);
         phase_rho0_.resize(phase_count_v<Rheology>);
@@ -346,13 +352,7 @@ private:
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho), walls_);
         Neighbourhood_t::parallel_for(n, [&](std::size_t w) {
             if (is_fluid_[w]) return;
-            Scalar sum = 0;
-            if (walls_.weight_sum[w] > Scalar(0)) {
-                hood_.search().for_each_neighbour(w, [&](std::size_t f, const vec_type&, Scalar r2) {
-                    if (is_fluid_[f]) sum += P[f] * hood_.kernel().W(std::sqrt(r2), hood_.h());
-                });
-                sum = sum / walls_.weight_sum[w] + walls_.hydrostatic[w];
-            }
+            const Scalar sum = walls_.weight_sum[w] > Scalar(0) ? walls_.fluid_pressure[w] + walls_.hydrostatic[w] : Scalar(0);
             P[w] = std::max(sum, Scalar(0));  // a wall does not pull on the fluid
             rho[w] = density_of(P[w]);
         });
@@ -379,6 +379,23 @@ private:
         // P/rho^2 come from the per-particle arrays filled above.
         const kernel_type& kernel = hood_.kernel();
         const Scalar diffusion = Scalar(2) * delta * h * c0;
+        if constexpr (fused_viscosity && !Rheology::is_newtonian) {
+            if (viscous) {
+                const PhaseTable<Rheology> table{options_.rheology, options_.sph.rho0};
+                detail::particle_viscosities<false>(
+                    hood_, std::span<const Scalar>(m), std::span<const vec_type>(v), std::span<const Scalar>(rho),
+                    std::span<const unsigned char>(is_fluid_),
+                    [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase_[i], gamma_dot); }, options_.viscous.correction,
+                    viscous_scratch_);
+            }
+        }
+        // A fluid particle's viscosity: its phase's (Newtonian) or from its shear rate.
+        auto viscosity = [&](std::size_t i) -> Scalar {
+            if constexpr (Rheology::is_newtonian)
+                return phase_mu_[phase_[i]];
+            else
+                return viscous_scratch_.mu[i];
+        };
         hood_.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const vec_type& rij, Scalar r2) {
             const bool fluid_i = is_fluid_[i] != 0, fluid_j = is_fluid_[j] != 0;
             if (!fluid_i && !fluid_j) return;
@@ -402,7 +419,7 @@ private:
                 const bool same_phase = !multiphase || phase_[i] == phase_[j];
                 if constexpr (fused_viscosity) {
                     if (viscous) {
-                        const Scalar mu_sum = interphase_viscosity_sum(phase_mu_[phase_[i]], phase_mu_[phase_[j]], same_phase);
+                        const Scalar mu_sum = interphase_viscosity_sum(viscosity(i), viscosity(j), same_phase);
                         const vec_type t = Viscous::pair_term(Scalar(1), mu_sum, inv_rho_[i], inv_rho_[j], rg_over_r2, vij);
                         acc_i += m[j] * t;
                         acc_j -= m[i] * t;
@@ -426,7 +443,7 @@ private:
             if constexpr (fused_viscosity) {
                 // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
                 if (viscous && no_slip) {
-                    const Scalar mu = phase_mu_[phase_[f]];
+                    const Scalar mu = viscosity(f);
                     acc += Viscous::pair_term(m[w], mu + mu, inv_rho_[f], inv_rho_[w], rg_over_r2, vec_type(v[f] - walls_.ghost_velocity[w]));
                 }
             }
@@ -452,17 +469,21 @@ private:
 
     // rho0 ((1 + e)^(1/gamma) - 1) with e = rho0 g.(x_j - x_i) / B: the hydrostatic density of j
     // relative to i (Fourtakas, Dominguez, Vacondio & Rogers 2019, Comput. Fluids 190), and that
-    // of i relative to j (e -> -e), for x_ji = x_j - x_i. Within a kernel support |e| is about
-    // 1e-4 (2 h rho0 g / B), where the cubic Taylor polynomial k e (1 + (k-1)/2 e (1 + (k-2)/3 e)),
-    // k = 1/gamma, is exact to a relative 1e-10 and saves the pow() per pair that took about half
-    // of a WCSPH step; larger |e| takes the pow().
+    // of i relative to j (e -> -e), for x_ji = x_j - x_i. Within a kernel support |e| is
+    // 2 h rho0 g / B = 2 gamma g h / c0^2 at most (1e-4 in a dam break, 1e-2 in the beach flumes,
+    // c0 = 25 m/s), where the binomial series (1 + e)^k - 1 = sum_n C(k, n) e^n, k = 1/gamma, to
+    // its eighth term is exact to a relative 3e-12 for |e| < 0.05; its odd and even parts give
+    // both signs at once. This saves the two pow() per pair that took half of a WCSPH step
+    // (13 % of the beach flume's); larger |e| takes the pow().
     [[nodiscard]] std::pair<Scalar, Scalar> hydrostatic_density_differences(const vec_type& x_ji, std::uint8_t phase) const {
         const Scalar rho0 = phase_rho0_[phase];
         const Scalar e = phase_rho0_over_stiffness_[phase] * options_.sph.gravity.dot(x_ji);
-        if (std::abs(e) < Scalar(1e-3)) {
-            const Scalar k = inverse_gamma_;
-            const Scalar a = rho0 * k * e, b = (k - Scalar(1)) / Scalar(2) * e, c = (k - Scalar(2)) / Scalar(3) * e;
-            return {a * (Scalar(1) + b * (Scalar(1) + c)), -a * (Scalar(1) - b * (Scalar(1) - c))};
+        if (std::abs(e) < Scalar(0.05)) {
+            const auto& c = binomial_;
+            const Scalar e2 = e * e;
+            const Scalar odd = e * (c[0] + e2 * (c[2] + e2 * (c[4] + e2 * c[6])));
+            const Scalar even = e2 * (c[1] + e2 * (c[3] + e2 * (c[5] + e2 * c[7])));
+            return {rho0 * (even + odd), rho0 * (even - odd)};
         }
         auto relative = [&](Scalar ratio) {
             return rho0 * (static_cast<Scalar>(std::pow(std::max(ratio, Scalar(1e-6)), 1.0 / options_.gamma)) - Scalar(1));
@@ -479,7 +500,7 @@ private:
     std::vector<std::uint8_t> phase_;  ///< fluid: field::phase; walls: 0
     std::vector<Scalar> phase_rho0_, phase_rho0_over_stiffness_, phase_stiffness_;  ///< per phase: rho0, rho0 / B, B
     std::vector<Scalar> phase_mu_;                                ///< per phase: viscosity (Newtonian laws)
-    Scalar inverse_gamma_ = 0;                                    ///< 1 / gamma, for the pair loop
+    std::array<Scalar, 8> binomial_{};                            ///< C(1/gamma, n), n = 1..8 (hydrostatic densities)
     int integer_gamma_ = 0;                                       ///< gamma when it is a whole number, else 0
     std::vector<vec_type> viscous_velocity_;
     std::vector<Scalar> inv_rho_, p_over_rho2_;  ///< per particle, for the pair loop: 1/rho, P/rho^2

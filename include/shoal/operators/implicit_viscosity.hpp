@@ -77,7 +77,7 @@ struct BasicImplicitMorrisViscosity {
         auto& mu = scratch.mu;
         for (int round = 0; round <= picard_iterations; ++round) {
             detail::particle_viscosities<newtonian>(hood, mass, std::span<const Vec<S, Dim>>(v), rho, is_fluid, mu_of,
-                                                    correction, mu);
+                                                    correction, scratch);
             // Row k (particle i), scaled by m_i: the pair terms -dt m_i c_ij (negative c, so positive off the matrix's diagonal sign).
             std::vector<Vec<S, Dim>> wall_rhs(nu, Vec<S, Dim>::Zero());
             auto row = [&](std::size_t k, auto&& emit) {

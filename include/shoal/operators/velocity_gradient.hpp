@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "shoal/core/vec.hpp"
 
@@ -48,6 +49,43 @@ template <class Correction, class Hood, class S, int Dim, class TakesPart>
         if (std::abs(moment.determinant()) > static_cast<S>(correction.min_determinant)) return grad * moment.inverse();
     }
     return grad;
+}
+
+/// \brief The velocity gradients of all particles at once, the same sums as velocity_gradient
+/// but each pair visited once (`Hood::for_each_pair_in_parallel`) and added to both particles:
+/// with \f$ \nabla_j W_{ji} = -\nabla_i W_{ij} \f$ and \f$ x_{ji} = -x_{ij} \f$ the pair's
+/// outer products \f$ (v_j - v_i)\otimes\nabla_i W_{ij} \f$ and \f$ x_{ij}\otimes\nabla_i W_{ij} \f$ are
+/// the same from either side, weighted by the other particle's volume. A pair counts when both
+/// particles have `takes_part`; `grad[i]` of a particle without it is left unspecified.
+/// `moment` is scratch for the correction.
+template <class Correction, class Hood, class S, int Dim, class TakesPart>
+void velocity_gradients(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
+                        TakesPart&& takes_part, const Correction& correction, std::vector<Mat<S, Dim>>& grad,
+                        std::vector<Mat<S, Dim>>& moment) {
+    using M = Mat<S, Dim>;
+    const std::size_t n = mass.size();
+    grad.assign(n, M::Zero());
+    if constexpr (Correction::enabled) moment.assign(n, M::Zero());
+    const auto& kernel = hood.kernel();
+    const S h = hood.h();
+    hood.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const Vec<S, Dim>& rij, S r2) {
+        if (!takes_part(i) || !takes_part(j)) return;
+        const Vec<S, Dim> g = kernel.gradW(rij, std::sqrt(r2), h);
+        const S volume_i = mass[i] / rho[i], volume_j = mass[j] / rho[j];
+        const M dv_g = (v[j] - v[i]) * g.transpose();
+        grad[i] += volume_j * dv_g;
+        grad[j] += volume_i * dv_g;
+        if constexpr (Correction::enabled) {
+            const M r_g = rij * g.transpose();
+            moment[i] -= volume_j * r_g;
+            moment[j] -= volume_i * r_g;
+        }
+    });
+    if constexpr (Correction::enabled) {
+        Hood::parallel_for(n, [&](std::size_t i) {
+            if (std::abs(moment[i].determinant()) > static_cast<S>(correction.min_determinant)) grad[i] = grad[i] * moment[i].inverse();
+        });
+    }
 }
 
 /// \brief Rate of strain \f$ D = (\nabla v + \nabla v^T)/2 \f$.

@@ -24,29 +24,34 @@ namespace shoal {
 /// \brief Per-particle storage the viscous operators reuse from step to step.
 template <class S, int Dim>
 struct ViscousScratch {
-    std::vector<Mat<S, Dim>> tau;  ///< deviatoric stress (stress divergence)
-    std::vector<S> mu;             ///< effective viscosity (Morris form)
+    std::vector<Mat<S, Dim>> tau;     ///< deviatoric stress (stress divergence)
+    std::vector<S> mu;                ///< effective viscosity (Morris form)
+    std::vector<Mat<S, Dim>> grad;    ///< velocity gradient (shear-dependent laws)
+    std::vector<Mat<S, Dim>> moment;  ///< its correction's moment matrix
 };
 
 namespace detail {
 
-/// \brief mu_i = mu_of(i, gamma_dot_i) for every fluid particle (0 for walls), with the shear
-/// rate from the SPH velocity gradient (correction `correction`) over fluid neighbours only:
-/// wall ghost velocities are built for the Laplacian, not for gradients (with them the wall
-/// shear rate comes out 30 % low in a channel), and the correction makes that one-sided gradient
-/// exact for linear fields. A Newtonian law skips the gradient.
+/// \brief scratch.mu[i] = mu_of(i, gamma_dot_i) for every fluid particle (0 for walls), with the
+/// shear rate from the SPH velocity gradient (correction `correction`, each pair once:
+/// velocity_gradients) over fluid neighbours only: wall ghost velocities are built for the
+/// Laplacian, not for gradients (with them the wall shear rate comes out 30 % low in a channel),
+/// and the correction makes that one-sided gradient exact for linear fields. A Newtonian law
+/// skips the gradient.
 template <bool newtonian, class Hood, class S, int Dim, class MuOf, class Correction>
 void particle_viscosities(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
                           std::span<const unsigned char> is_fluid, MuOf&& mu_of, const Correction& correction,
-                          std::vector<S>& mu) {
+                          ViscousScratch<S, Dim>& scratch) {
     const std::size_t n = is_fluid.size();
+    auto& mu = scratch.mu;
     mu.assign(n, S(0));
-    auto fluid = [&](std::size_t j) { return is_fluid[j] != 0; };
+    if constexpr (!newtonian)
+        velocity_gradients(hood, mass, v, rho, [&](std::size_t j) { return is_fluid[j] != 0; }, correction, scratch.grad,
+                           scratch.moment);
     Hood::parallel_for(n, [&](std::size_t i) {
         if (!is_fluid[i]) return;
         S gamma_dot = 0;
-        if constexpr (!newtonian)
-            gamma_dot = shear_rate(strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, fluid, correction)));
+        if constexpr (!newtonian) gamma_dot = shear_rate(strain_rate(scratch.grad[i]));
         mu[i] = mu_of(i, gamma_dot);
     });
 }
@@ -89,20 +94,28 @@ struct BasicMorrisViscosity {
     void add(const Hood& hood, std::span<const S> mass, std::span<const Vec<S, Dim>> v, std::span<const S> rho,
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, PairSum&& pair_sum, TakesPart&& takes_part,
              S eta_sq, std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
-        const std::size_t n = accel.size();
         auto& mu = scratch.mu;
-        detail::particle_viscosities<newtonian>(hood, mass, v, rho, is_fluid, mu_of, correction, mu);
-        Hood::parallel_for(n, [&](std::size_t i) {
-            if (!is_fluid[i]) return;
-            const S mu_i = mu[i];
-            Vec<S, Dim> sum = Vec<S, Dim>::Zero();
-            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>& rij, S r, const Vec<S, Dim>& g) {
-                if (!takes_part(j)) return;
-                const S mu_sum = is_fluid[j] ? pair_sum(i, j, mu_i, mu[j]) : mu_i + mu_i;
-                const S coeff = detail::morris_coefficient(mass[j], mu_sum, rho[i], rho[j], rij, r, g, eta_sq);
-                sum += coeff * (v[i] - v[j]);
-            });
-            accel[i] += sum;
+        detail::particle_viscosities<newtonian>(hood, mass, v, rho, is_fluid, mu_of, correction, scratch);
+        // Each pair once (Hood::for_each_pair_in_parallel): c_ji (v_j - v_i) is c_ij (v_i - v_j)
+        // with m_i for m_j and the sign flipped (r.grad W is the same from either side).
+        const auto& kernel = hood.kernel();
+        const S h = hood.h();
+        hood.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const Vec<S, Dim>& rij, S r2) {
+            const bool fluid_i = is_fluid[i] != 0, fluid_j = is_fluid[j] != 0;
+            if (!fluid_i && !fluid_j) return;
+            if (!(fluid_i && fluid_j) && !takes_part(fluid_i ? j : i)) return;
+            const S r = std::sqrt(r2);
+            const Vec<S, Dim> g = kernel.gradW(rij, r, h);
+            const Vec<S, Dim> vij = v[i] - v[j];
+            if (fluid_i && fluid_j) {
+                const S c = detail::morris_coefficient(S(1), pair_sum(i, j, mu[i], mu[j]), rho[i], rho[j], rij, r, g, eta_sq);
+                accel[i] += (mass[j] * c) * vij;
+                accel[j] -= (mass[i] * c) * vij;
+                return;
+            }
+            const std::size_t f = fluid_i ? i : j, w = fluid_i ? j : i;
+            const S c = detail::morris_coefficient(mass[w], mu[f] + mu[f], rho[f], rho[w], rij, r, g, eta_sq);
+            accel[f] += c * (v[f] - v[w]);
         });
     }
 };
@@ -129,27 +142,29 @@ struct BasicStressDivergence {
              std::span<const unsigned char> is_fluid, MuOf&& mu_of, PairSum&& /*pair_sum*/, TakesPart&& takes_part,
              S /*eta_sq*/, std::span<Vec<S, Dim>> accel, ViscousScratch<S, Dim>& scratch) const {
         using M = Mat<S, Dim>;
-        auto& tau = scratch.tau;
+        auto& tau = scratch.tau;  // tau / rho^2
         const std::size_t n = accel.size();
         tau.resize(n);
+        velocity_gradients(hood, mass, v, rho, takes_part, correction, scratch.grad, scratch.moment);
         Hood::parallel_for(n, [&](std::size_t i) {
             if (!takes_part(i)) {
                 tau[i] = M::Zero();
                 return;
             }
-            const M D = strain_rate(velocity_gradient<Correction>(hood, i, mass, v, rho, takes_part, correction));
+            const M D = strain_rate(scratch.grad[i]);
             const S gamma_dot = shear_rate(D);
-            tau[i] = S(2) * mu_of(i, gamma_dot) * D;
+            tau[i] = S(2) * mu_of(i, gamma_dot) / (rho[i] * rho[i]) * D;
         });
-        Hood::parallel_for(n, [&](std::size_t i) {
-            if (!is_fluid[i]) return;
-            Vec<S, Dim> sum = Vec<S, Dim>::Zero();
-            const M ti = tau[i] / (rho[i] * rho[i]);
-            hood.for_each_neighbour(i, [&](std::size_t j, const Vec<S, Dim>&, S, const Vec<S, Dim>& g) {
-                if (!takes_part(j)) return;
-                sum += mass[j] * (ti + tau[j] / (rho[j] * rho[j])) * g;
-            });
-            accel[i] += sum;
+        // Each pair once: (tau_i/rho_i^2 + tau_j/rho_j^2) grad_i W_ij to i (times m_j), minus it to j (times m_i).
+        const auto& kernel = hood.kernel();
+        const S h = hood.h();
+        hood.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const Vec<S, Dim>& rij, S r2) {
+            const bool fluid_i = is_fluid[i] != 0, fluid_j = is_fluid[j] != 0;
+            if (!fluid_i && !fluid_j) return;
+            if (!takes_part(i) || !takes_part(j)) return;
+            const Vec<S, Dim> t = (tau[i] + tau[j]) * kernel.gradW(rij, std::sqrt(r2), h);
+            if (fluid_i) accel[i] += mass[j] * t;
+            if (fluid_j) accel[j] -= mass[i] * t;
         });
     }
 };
