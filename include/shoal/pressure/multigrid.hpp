@@ -17,7 +17,8 @@
 /// positive off-diagonals lumped onto its diagonal, which keeps the row sums), then an exact
 /// sparse LU solve of A restricted to the block B of non-Z rows and their neighbours, then AMG
 /// again:  z1 = M_amg^-1 r,  z2 = z1 + E_B A_BB^-1 E_B^T (r - A z1),  z = z2 + M_amg^-1 (r - A z2).
-/// Dam break (ConsistentISPH, BiCGSTAB to 1e-6, one thread): a/dx = 50 2-3 iterations and
+/// Dam break (ConsistentISPH, BiCGSTAB to 1e-6, one thread; two Jacobi sweeps, as measured in
+/// session 10): a/dx = 50 2-3 iterations and
 /// 84 ms per solve against IncompleteLUT's 4 and 288 ms; a/dx = 100 (21,022 unknowns) 3 and
 /// 280 ms against 11 and 1,077 ms. The AMG set-up and the block's LU run side by side on two
 /// threads. Both are deterministic: the result does not depend on the thread count.
@@ -54,7 +55,10 @@ public:
 
     double strength = 0.02;  ///< theta on the finest level
     int coarse_size = 400;   ///< direct solve at or below this many unknowns
-    int sweeps = 2;          ///< Jacobi sweeps before and after each coarse correction
+    /// Jacobi sweeps before and after each coarse correction. One: on the dam break's PPE
+    /// (ConsistentISPH, a/dx = 50 to 200) BiCGSTAB then takes 3-4 iterations instead of 2-3, but
+    /// each V-cycle costs two fine-level products instead of four: the step is 8-17 % faster.
+    int sweeps = 1;
     int max_levels = 12;
 
     AggregationAMG& compute(const matrix_type& A) {
