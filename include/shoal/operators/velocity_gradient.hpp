@@ -31,6 +31,16 @@ struct KernelGradientCorrection {
     double min_determinant = 1e-3;
 };
 
+/// \brief grad L with L = moment^-1 (KernelGradientCorrection, where |det moment| is above its
+/// `min_determinant`), else grad.
+template <class Correction, class S, int Dim>
+[[nodiscard]] Mat<S, Dim> corrected(const Mat<S, Dim>& grad, const Mat<S, Dim>& moment, const Correction& correction) {
+    if constexpr (Correction::enabled) {
+        if (std::abs(moment.determinant()) > static_cast<S>(correction.min_determinant)) return grad * moment.inverse();
+    }
+    return grad;
+}
+
 /// \brief Velocity gradient \f$ (\partial v_a/\partial x_b) \f$ of particle i over neighbours j with
 /// `takes_part(j)`; v may hold ghost velocities for walls.
 template <class Correction, class Hood, class S, int Dim, class TakesPart>
@@ -45,10 +55,7 @@ template <class Correction, class Hood, class S, int Dim, class TakesPart>
         grad += volume * (v[j] - v[i]) * g.transpose();
         if constexpr (Correction::enabled) moment -= volume * rij * g.transpose();
     });
-    if constexpr (Correction::enabled) {
-        if (std::abs(moment.determinant()) > static_cast<S>(correction.min_determinant)) return grad * moment.inverse();
-    }
-    return grad;
+    return corrected(grad, moment, correction);
 }
 
 /// \brief The velocity gradients of all particles at once, the same sums as velocity_gradient
@@ -82,9 +89,7 @@ void velocity_gradients(const Hood& hood, std::span<const S> mass, std::span<con
         }
     });
     if constexpr (Correction::enabled) {
-        Hood::parallel_for(n, [&](std::size_t i) {
-            if (std::abs(moment[i].determinant()) > static_cast<S>(correction.min_determinant)) grad[i] = grad[i] * moment[i].inverse();
-        });
+        Hood::parallel_for(n, [&](std::size_t i) { grad[i] = corrected(grad[i], moment[i], correction); });
     }
 }
 

@@ -24,7 +24,7 @@ namespace shoal {
 /// \brief Per-particle storage the viscous operators reuse from step to step.
 template <class S, int Dim>
 struct ViscousScratch {
-    std::vector<Mat<S, Dim>> tau;     ///< deviatoric stress (stress divergence)
+    std::vector<Mat<S, Dim>> tau;     ///< deviatoric stress over rho^2 (stress divergence)
     std::vector<S> mu;                ///< effective viscosity (Morris form)
     std::vector<Mat<S, Dim>> grad;    ///< velocity gradient (shear-dependent laws)
     std::vector<Mat<S, Dim>> moment;  ///< its correction's moment matrix
