@@ -243,3 +243,48 @@ TEST_CASE("ISPH in float: the pressure solve in double converges and follows the
     CHECK(dx_max < 1e-3);
     CHECK(dp_max < 1e-3);
 }
+
+// Splash droplets (ConsistentLaplacian::droplet_size): above a still tank, one particle alone and
+// a pair of particles one dx apart, out of reach of each other, of the water and of the walls.
+// The lone particle's consistent PPE row is empty and the pair's 2 x 2 block is singular (the
+// symmetric gradient sees only P_i + P_j), so without the droplet rule the solve is refused;
+// with it the droplets take P = 0 and fall freely (V = V0 + g dt exactly), the tank is solved.
+TEST_CASE("ConsistentISPH: splash droplets take the ambient pressure and fall freely", "[isph][pressure]") {
+    using Solver = shoal::ConsistentISPH<2>;
+    auto scene = [](const Solver::Options& o) {
+        Solver::state_type state;
+        const double dx = o.sph.dx;
+        const double mass = shoal::lattice_mass<shoal::QuinticSpline<2>>(dx, o.sph.h(), o.sph.rho0);
+        shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, 0.2), dx, o.sph.rho0, 0, mass);
+        shoal::add_wall_box(state.particles, V(0, 0), V(0.4, 0.6), dx, 3, o.sph.rho0, true, mass);
+        const std::size_t first_droplet = state.particles.size();
+        shoal::add_fluid_block(state.particles, V(0.1, 0.4), V(0.1 + dx, 0.4 + dx), dx, o.sph.rho0, 0, mass);
+        shoal::add_fluid_block(state.particles, V(0.28, 0.4), V(0.28 + 2 * dx, 0.4 + dx), dx, o.sph.rho0, 0, mass);
+        REQUIRE(state.particles.size() == first_droplet + 3);
+        return std::pair{state, first_droplet};
+    };
+    const double dt = 1e-4;
+    Solver::Options o;
+    o.sph.dx = 0.02;
+    auto [state, first_droplet] = scene(o);
+    const auto& p = state.particles;
+    Solver solver(o);
+    solver.step(state, dt);
+    const auto& report = solver.last_solve();
+    double worst_pressure = 0, worst_velocity = 0;
+    for (std::size_t i = first_droplet; i < p.size(); ++i) {
+        worst_pressure = std::max(worst_pressure, std::abs(p[shoal::field::pressure][i]));
+        worst_velocity = std::max(worst_velocity, (p[shoal::field::velocity][i] - dt * o.sph.gravity).norm());
+    }
+    std::printf("splash droplets (1 and 2 particles): PPE %d iterations, residual %.2e; droplet |P| max %.2e Pa, "
+                "|V - g dt| max %.2e m/s (tol 1e-12)\n",
+                report.iterations, report.residual, worst_pressure, worst_velocity);
+    CHECK(report.converged);
+    CHECK(worst_pressure == 0.0);
+    CHECK(worst_velocity < 1e-12);
+
+    o.laplacian.droplet_size = 0;  // every fluid particle an unknown: the lone particle's row is empty
+    auto [unguarded, unused] = scene(o);
+    Solver plain(o);
+    CHECK_THROWS_AS(plain.step(unguarded, dt), shoal::numerical_failure);
+}

@@ -439,6 +439,7 @@ private:
             // The particles whose gradient rows the consistent rows reach (a consistent row and
             // its fluid neighbours) keep their neighbours and kernel gradients (below).
             gradient_row_start_.assign(n + 1, 0);
+            neighbour_count_.assign(n, 0);
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 if (!is_fluid_[i]) return;
                 bool needed = consistent_rows_[i] != 0;
@@ -447,11 +448,13 @@ private:
                     needed = needed || consistent_rows_[j] != 0;
                     ++count;
                 });
+                neighbour_count_[i] = count;
                 if (needed) gradient_row_start_[i + 1] = count;
             });
             for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] += gradient_row_start_[i];
             gradient_row_col_.resize(gradient_row_start_[n]);
             gradient_row_grad_.resize(gradient_row_start_[n]);
+            flag_droplets();
         }
         if constexpr (Source::needs_velocity_divergence) {
             // MorrisLaplacian: a wall enters div V** with u_w(t) + g dt, because the wall rows'
@@ -506,9 +509,10 @@ private:
             particle_of_.clear();
             for (std::size_t i = 0; i < n; ++i) {
                 // Morris: P = 0 (Dirichlet) on the flagged surface. Consistent: every fluid
-                // particle is an unknown; the empty side of a truncated support acts as P = 0
-                // through the symmetric gradient, and the flags only steer shifting and output.
-                const bool dirichlet = !Laplacian::consistent && surface[i];
+                // particle but a splash droplet's is an unknown; the empty side of a truncated
+                // support acts as P = 0 through the symmetric gradient, and the flags only steer
+                // shifting and output.
+                const bool dirichlet = Laplacian::consistent ? droplet_[i] != 0 : surface[i] != 0;
                 const bool unknown = is_fluid_[i] ? !dirichlet : (walls_.weight_sum[i] > Scalar(0) && !wall_released_[i]);
                 unknown_of_[i] = unknown ? static_cast<std::ptrdiff_t>(particle_of_.size()) : -1;
                 if (unknown) particle_of_.push_back(i);
@@ -598,6 +602,39 @@ private:
         }
         for (std::size_t i = 0; i < n; ++i)
             P[i] = unknown_of_[i] >= 0 ? static_cast<Scalar>(x[static_cast<Eigen::Index>(unknown_of_[i])]) : Scalar(0);
+    }
+
+    // ConsistentLaplacian::droplet_size: a cluster of fluid particles closed under the kernel
+    // support (no other fluid and no wall in reach of any member) with fewer than droplet_size
+    // members is a splash droplet: droplet_ = 1, P = 0. Its members have fewer than droplet_size - 1
+    // neighbours each (neighbour_count_, from the gradient-row pass), so only such particles seed
+    // a search, and one with more ends it: the bulk costs nothing. A droplet need not be flagged
+    // as free surface: a clump of four particles 0.3 dx apart in a splash (dam break, dx = 0.02 m,
+    // t = 0.83 s) has more than the reference density, and its 4 x 4 block was singular to
+    // round-off (the sparse LU's solutions reached 1e20). Serial, in particle order: deterministic.
+    void flag_droplets() {
+        const std::size_t n = neighbour_count_.size();
+        droplet_.assign(n, 0);
+        const auto limit = static_cast<std::size_t>(options_.laplacian.droplet_size);
+        if (limit == 0) return;
+        auto small = [&](std::size_t i) { return is_fluid_[i] && neighbour_count_[i] + 1 < limit; };
+        auto& cluster = droplet_cluster_;
+        for (std::size_t seed = 0; seed < n; ++seed) {
+            if (!small(seed) || droplet_[seed]) continue;
+            cluster.assign(1, seed);
+            bool closed = true;
+            for (std::size_t k = 0; k < cluster.size() && closed; ++k)
+                hood_.search().for_each_neighbour(cluster[k], [&](std::size_t j, const vec_type&, Scalar) {
+                    if (!closed || std::find(cluster.begin(), cluster.end(), j) != cluster.end()) return;
+                    if (!small(j) || cluster.size() + 1 >= limit) {
+                        closed = false;
+                        return;
+                    }
+                    cluster.push_back(j);
+                });
+            if (closed && cluster.size() < limit)
+                for (std::size_t i : cluster) droplet_[i] = 1;
+        }
     }
 
     // b_k -= sum_f V_f b_f / sum_f V_f over the fluid unknowns but the pinned one (V_f = m_f / rho*_f).
@@ -715,7 +752,9 @@ private:
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
-    std::vector<unsigned char> wall_released_, consistent_rows_;
+    std::vector<unsigned char> wall_released_, consistent_rows_, droplet_;
+    std::vector<std::size_t> droplet_cluster_;
+    std::vector<std::uint32_t> neighbour_count_;
     std::vector<std::size_t> particle_of_;
     // ConsistentLaplacian: the neighbours (CSR) and kernel gradients of the particles whose
     // gradient rows enter consistent PPE rows; a two-ring row then evaluates no kernel.

@@ -36,7 +36,16 @@ struct ConsistentLaplacian {
     /// Morris's operator fails); elsewhere Morris's compact rows, which see the odd-even pressure
     /// modes that the consistent operator does not (those grow in a still tank otherwise).
     bool only_near_surface = true;
-    void validate() const { require_in_range("laplacian morris_blend", morris_blend, 0.0, 1.0); }
+    /// A fluid cluster of fewer than this many particles out of reach of other fluid and of the
+    /// walls (a splash droplet) takes the ambient P = 0 instead of PPE rows: its consistent rows
+    /// are empty (one particle) or singular or nearly so (two: G_i and G_j see only P_i + P_j; a
+    /// tight clump of four: singular to round-off), and a droplet in free fall is at ambient
+    /// pressure anyway. 0 keeps every fluid particle an unknown.
+    int droplet_size = 8;
+    void validate() const {
+        require_in_range("laplacian morris_blend", morris_blend, 0.0, 1.0);
+        require_in_range("laplacian droplet_size", droplet_size, 0, 1000);
+    }
 };
 
 }  // namespace shoal

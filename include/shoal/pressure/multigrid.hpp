@@ -275,7 +275,9 @@ public:
             {
                 if (!block_.empty()) {
                     lu_.compute(B);
-                    block_ok = lu_.info() == Eigen::Success;
+                    // SparseLU flags only exactly zero pivots; a near-singular block (a splash
+                    // filament whose symmetric-gradient rows nearly cancel) overflows instead.
+                    block_ok = lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant());
                 }
             }
         }
