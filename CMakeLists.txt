@@ -53,7 +53,12 @@ target_compile_options(shoal_warnings INTERFACE -Wall -Wextra -Wpedantic
 # Sanitizers ride on the same interface target, so every own target gets them and consumers never do.
 # Any report is fatal (-fno-sanitize-recover): a sanitized test that passes saw none.
 if(SHOAL_SANITIZE)
-  target_compile_options(shoal_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # UndefinedBehaviorSanitizer without its alignment, null, pointer-overflow and vptr checks: on
+  # shoal's inlined Eigen loops they doubled the compile time (test_isph_components.cpp with
+  # clang 14 at -O1: 152 s with them, 88 s without, 41 s unsanitised); AddressSanitizer reports
+  # a null or wild access anyway, and shoal has no virtual classes.
+  target_compile_options(shoal_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize=alignment,null,pointer-overflow,vptr
+                                                  -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(shoal_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -89,3 +89,17 @@ TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiC
     CHECK(report.residual <= 1e-7);
     CHECK(report.iterations <= 10);
 }
+
+// At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own
+// sparse LU: BiCGSTAB converges in one iteration, non-Z band or not.
+TEST_CASE("SurfaceBlockAMG: a system within the coarse size is preconditioned by its exact sparse LU", "[pressure][amg]") {
+    for (int band : {0, 4}) {
+        const Matrix A = poisson(18, band);  // 324 unknowns
+        const auto report = solve<shoal::SurfaceBlockAMG>(A);
+        std::printf("Poisson 18 x 18 with %d wide rows: %d iterations (tol 1), residual %.2e (tol 1e-10)\n", band, report.iterations,
+                    report.residual);
+        CHECK(report.converged);
+        CHECK(report.iterations == 1);
+        CHECK(report.residual <= 1e-10);
+    }
+}

@@ -21,7 +21,10 @@
 /// session 10): a/dx = 50 2-3 iterations and
 /// 84 ms per solve against IncompleteLUT's 4 and 288 ms; a/dx = 100 (21,022 unknowns) 3 and
 /// 280 ms against 11 and 1,077 ms. The AMG set-up and the block's LU run side by side on two
-/// threads. Both are deterministic: the result does not depend on the thread count.
+/// threads. Both are deterministic: the result does not depend on the thread count. A system of
+/// at most the coarsest level's size (`AggregationAMG::coarse_size`, 400) is preconditioned by
+/// its own sparse LU instead (one BiCGSTAB iteration; the small two-phase tank of the stability
+/// tests, about 200 unknowns: 10^4 ISPH steps in 64 s instead of 106 s).
 /// Limitation: where the fluid is a thin layer or a splash nearly every row is a two-ring row,
 /// the block is the whole matrix and this is a sparse LU of it, about as costly as IncompleteLUT
 /// (dam break after the wall impact; docs/benchmarks.md, "Time to solution").
@@ -224,9 +227,19 @@ public:
     using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 
     SurfaceBlockAMG& compute(const matrix_type& A) {
+        const auto n = static_cast<int>(A.rows());
+        // A system no larger than the multigrid's coarsest level (a small tank): its sparse LU
+        // is the preconditioner, exact, and cheaper than the dense LU that multigrid would take
+        // of the whole surrogate plus the block's sparse LU.
+        direct_ = n <= amg_.coarse_size;
+        if (direct_) {
+            block_.clear();
+            lu_.compute(Eigen::SparseMatrix<S>(A));
+            info_ = lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()) ? Eigen::Success : Eigen::NumericalIssue;
+            return *this;
+        }
         A_ = A;
         matrix_type M = A;
-        const auto n = static_cast<int>(A.rows());
         std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
         for (int i = 0; i < n; ++i) {
             S lumped = 0;
@@ -286,6 +299,7 @@ public:
     }
 
     vector_type solve(const vector_type& r) const {
+        if (direct_) return lu_.solve(r);
         vector_type z = amg_.solve(r);
         if (block_.empty()) return z;
         const vector_type residual = r - A_ * z;
@@ -304,6 +318,7 @@ private:
     AggregationAMG<S> amg_;
     Eigen::SparseLU<Eigen::SparseMatrix<S>> lu_;
     std::vector<int> block_;
+    bool direct_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
