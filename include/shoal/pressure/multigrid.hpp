@@ -235,7 +235,7 @@ public:
         if (direct_) {
             block_.clear();
             lu_.compute(Eigen::SparseMatrix<S>(A));
-            info_ = lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()) ? Eigen::Success : Eigen::NumericalIssue;
+            info_ = lu_factorised() ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
         A_ = A;
@@ -288,9 +288,7 @@ public:
             {
                 if (!block_.empty()) {
                     lu_.compute(B);
-                    // SparseLU flags only exactly zero pivots; a near-singular block (a splash
-                    // filament whose symmetric-gradient rows nearly cancel) overflows instead.
-                    block_ok = lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant());
+                    block_ok = lu_factorised();
                 }
             }
         }
@@ -314,6 +312,10 @@ public:
     std::size_t block_size() const { return block_.size(); }
 
 private:
+    // SparseLU flags only exactly zero pivots; a near-singular matrix (a splash clump whose
+    // symmetric-gradient rows nearly cancel) overflows instead, so the determinant is checked too.
+    bool lu_factorised() const { return lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()); }
+
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
     AggregationAMG<S> amg_;
     Eigen::SparseLU<Eigen::SparseMatrix<S>> lu_;
