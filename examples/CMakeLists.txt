@@ -9,7 +9,11 @@ shoal_add_example(channel_flow)
 target_compile_definitions(dam_break PRIVATE
   SHOAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_dam_break.py"
   SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation")
+# The two beach drivers share one compiled body (the solvers are instantiated once).
+add_library(shoal_beach_driver STATIC beach_driver.cpp)
+target_link_libraries(shoal_beach_driver PUBLIC shoal::shoal PRIVATE shoal_warnings)
+target_compile_definitions(shoal_beach_driver PUBLIC SHOAL_BEACH_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_beach.py")
 foreach(driver open_beach seawall)
   shoal_add_example(${driver})
-  target_compile_definitions(${driver} PRIVATE SHOAL_BEACH_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_beach.py")
+  target_link_libraries(${driver} PRIVATE shoal_beach_driver)
 endforeach()

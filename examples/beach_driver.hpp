@@ -1,6 +1,7 @@
 #pragma once
 // The beach drivers' shared body (examples/open_beach.cpp, examples/seawall.cpp): options, the
-// run loop and the outputs. Library parts (flume, profile, gauges) are in include/shoal/scenes/.
+// run loop and the outputs; beach::main is compiled once, in beach_driver.cpp. Library parts
+// (flume, profile, gauges) are in include/shoal/scenes/.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -201,14 +202,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
     return cli.parse(argc, argv);
 }
 
-inline int main(int argc, char** argv, const char* program, const char* about, Options opt) {
-    return shoal::driver_main(program, [&] {
-        if (!parse(argc, argv, program, about, opt)) return 0;
-        if (opt.threads > 0) shoal::set_threads(opt.threads);
-        if (opt.solver == "wcsph") return simulate<shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::WaterSand>>(program, opt);
-        std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
-        return simulate<shoal::ConsistentISPH<2, double, shoal::QuinticSpline, shoal::WaterSand>>(program, opt);
-    });
-}
+// The driver: parse, then run the chosen solver. Defined once, in beach_driver.cpp, for both
+// drivers (the solvers' instantiations are compiled once).
+int main(int argc, char** argv, const char* program, const char* about, Options opt);
 
 }  // namespace beach

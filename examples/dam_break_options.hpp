@@ -46,6 +46,7 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
         .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)
         .number("tank-height", opt.geometry.tank_height, "tank height, m", 1e-3, 1e3)
+        .flag("closed-top", opt.geometry.closed_top, "put a wall-particle lid on the tank (a jet up the far wall stays inside)")
         .number("output-every", opt.output_every, "seconds between front.csv rows", 1e-6, 1e4)
         .number("vtu-every", opt.vtu_every, "seconds between VTU snapshots", 1e-6, 1e4)
         .text("out", opt.out, "output folder")

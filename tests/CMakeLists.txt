@@ -33,27 +33,52 @@ endif()
 add_executable(test_validation ${_validation_sources})
 target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
 target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
-catch_discover_tests(test_validation TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "validation"
-                     ENVIRONMENT "OMP_NUM_THREADS=1")
+# Test cases tagged [shared-run] check one expensive simulation from several sides (a static run
+# in the test file). ctest would start a process per test case and redo the run in each, so each
+# group, tagged [run-NAME], is one ctest entry running all its test cases in one process; a
+# [!mayfail] case in it reports its failure without failing the entry.
+# The two largest test executables are unity builds: their files instantiate the same solver
+# compositions, which one translation unit compiles once (build time; each file keeps its helpers
+# in a namespace of its own). Switch off for quicker rebuilds while editing one test file.
+option(SHOAL_UNITY_BUILD_TESTS "Compile test_validation and test_integrators as one translation unit each" ON)
+if(SHOAL_UNITY_BUILD_TESTS)
+  set_target_properties(test_validation test_integrators PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
+catch_discover_tests(test_validation TEST_SPEC "~[shared-run]" TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests
+                     PROPERTIES LABELS "validation" ENVIRONMENT "OMP_NUM_THREADS=1")
+set(_shared_runs wcsph-tank open-beach)
+if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
+  list(APPEND _shared_runs wcsph-dam-break isph-dam-break)
+endif()
+foreach(run IN LISTS _shared_runs)
+  add_test(NAME "test_validation:[run-${run}]" COMMAND test_validation "[run-${run}]" -w NoTests)
+  # COST: ctest -j starts the costliest tests first, so that none of these long ones is left to
+  # run alone at the end.
+  set_tests_properties("test_validation:[run-${run}]" PROPERTIES LABELS "validation" ENVIRONMENT "OMP_NUM_THREADS=1" COST 100)
+endforeach()
 
 if(SHOAL_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# Every public header compiles on its own: one generated translation unit per header.
-file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
-     CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/shoal/*.hpp")
-set(_header_sources "")
-foreach(header IN LISTS _shoal_headers)
-  string(MAKE_C_IDENTIFIER "${header}" _id)
-  set(_tu "${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp")
-  file(CONFIGURE OUTPUT "${_tu}" CONTENT "#include <${header}>\n#include <${header}>  // include guard works\n")
-  list(APPEND _header_sources "${_tu}")
-endforeach()
-add_executable(test_headers_standalone headers/main.cpp ${_header_sources})
-target_link_libraries(test_headers_standalone PRIVATE shoal::shoal shoal_warnings)
-add_test(NAME headers_standalone COMMAND test_headers_standalone)
-set_tests_properties(headers_standalone PROPERTIES LABELS "unit")
+# Every public header compiles on its own: one generated translation unit per header (about 3 s
+# each, 3 minutes of compiler time in all). Off by default; CI's clang stage turns it on.
+option(SHOAL_CHECK_HEADERS "Build test_headers_standalone: every public header compiled on its own" OFF)
+if(SHOAL_CHECK_HEADERS)
+  file(GLOB_RECURSE _shoal_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+       CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/shoal/*.hpp")
+  set(_header_sources "")
+  foreach(header IN LISTS _shoal_headers)
+    string(MAKE_C_IDENTIFIER "${header}" _id)
+    set(_tu "${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp")
+    file(CONFIGURE OUTPUT "${_tu}" CONTENT "#include <${header}>\n#include <${header}>  // include guard works\n")
+    list(APPEND _header_sources "${_tu}")
+  endforeach()
+  add_executable(test_headers_standalone headers/main.cpp ${_header_sources})
+  target_link_libraries(test_headers_standalone PRIVATE shoal::shoal shoal_warnings)
+  add_test(NAME headers_standalone COMMAND test_headers_standalone)
+  set_tests_properties(headers_standalone PROPERTIES LABELS "unit")
+endif()
 
 # The installed package works with find_package, and add_subdirectory works too.
 add_test(NAME package_find_package

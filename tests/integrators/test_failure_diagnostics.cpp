@@ -14,6 +14,9 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_failure_diagnostics {
+
 using Catch::Matchers::Contains;
 
 namespace {
@@ -100,3 +103,5 @@ TEST_CASE("a density error beyond max_density_error stops the run naming the par
         CHECK_THROWS_WITH(r.validate(), Contains("max_density_error"));
     }
 }
+
+}  // namespace test_failure_diagnostics

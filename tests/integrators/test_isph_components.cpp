@@ -12,6 +12,9 @@
 #include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_isph_components {
+
 using Catch::Matchers::Contains;
 using V = shoal::Vec<double, 2>;
 
@@ -288,3 +291,5 @@ TEST_CASE("ConsistentISPH: splash droplets take the ambient pressure and fall fr
     Solver plain(o);
     CHECK_THROWS_AS(plain.step(unguarded, dt), shoal::numerical_failure);
 }
+
+}  // namespace test_isph_components

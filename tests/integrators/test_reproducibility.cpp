@@ -13,6 +13,9 @@
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/scenes/dam_break.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_reproducibility {
+
 namespace {
 
 // Positions, velocities, pressures and densities after the run, as raw doubles.
@@ -69,3 +72,5 @@ TEST_CASE("WCSPH is bit-identical run after run and for 1 and 2 threads", "[repr
 TEST_CASE("ISPH is bit-identical run after run and for 1 and 2 threads", "[reproducibility]") {
     check_reproducible<shoal::ConsistentISPH<2>>("ISPH dam break", {}, 2e-3);
 }
+
+}  // namespace test_reproducibility

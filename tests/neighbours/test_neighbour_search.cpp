@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <set>
 #include <string>
@@ -93,15 +94,17 @@ std::vector<std::pair<std::string, shoal::Domain<D, S>>> domains() {
     return out;
 }
 
-template <class S>
-using Neighbour = std::tuple<std::size_t, std::vector<S>, S>;
+template <class S, int D>
+using Neighbour = std::tuple<std::size_t, std::array<S, D>, S>;
 
 template <int D, class S, class Search>
-std::vector<std::vector<Neighbour<S>>> neighbour_lists(const Search& search) {
-    std::vector<std::vector<Neighbour<S>>> lists(search.size());
+std::vector<std::vector<Neighbour<S, D>>> neighbour_lists(const Search& search) {
+    std::vector<std::vector<Neighbour<S, D>>> lists(search.size());
     for (std::size_t i = 0; i < search.size(); ++i) {
         search.for_each_neighbour(i, [&](std::size_t j, const shoal::Vec<S, D>& d, S r2) {
-            lists[i].emplace_back(j, std::vector<S>(d.data(), d.data() + D), r2);
+            std::array<S, D> offset;
+            std::copy(d.data(), d.data() + D, offset.begin());
+            lists[i].emplace_back(j, offset, r2);
         });
         std::sort(lists[i].begin(), lists[i].end());
     }

@@ -9,6 +9,9 @@
 #include "shoal/pressure/eigen_solver.hpp"
 #include "shoal/pressure/multigrid.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_multigrid {
+
 namespace {
 
 using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
@@ -103,3 +106,34 @@ TEST_CASE("SurfaceBlockAMG: a system within the coarse size is preconditioned by
         CHECK(report.residual <= 1e-10);
     }
 }
+
+// The pattern-reusing LU (a still tank's PPE keeps its pattern from step to step): new values
+// on the same pattern factorise without a new analysis and solve exactly as a fresh SparseLU
+// does (bit for bit: the analysis depends on the pattern alone); a new pattern is analysed anew.
+TEST_CASE("PatternReusingLU: a matrix with the previous pattern solves as a fresh sparse LU does", "[pressure][amg]") {
+    using Sparse = Eigen::SparseMatrix<double>;
+    shoal::PatternReusingLU<double> reusing;
+    const Vector b = Vector::LinSpaced(100, 1.0, 2.0);
+    for (int k : {0, 1, 2}) {  // the same pattern twice (other values), then a wider stencil
+        const int band = k == 2 ? 3 : 0;
+        Sparse A = Sparse(poisson(10, band));
+        A.coeffs() *= 1.0 + 0.1 * k;
+        A.coeffRef(0, 0) += 0.5 + k;  // (an entry already in the pattern)
+        REQUIRE(reusing.compute(A));
+        Eigen::SparseLU<Sparse> fresh;
+        fresh.compute(A);
+        REQUIRE(fresh.info() == Eigen::Success);
+        const Vector x = reusing.solve(b), y = fresh.solve(b);
+        std::printf("PatternReusingLU, band %d: |x - x_fresh| = %.1e (tol 0), residual %.1e (tol 1e-12)\n", band, (x - y).norm(),
+                    (b - A * x).norm() / b.norm());
+        CHECK((x - y).norm() == 0.0);
+        CHECK((b - A * x).norm() / b.norm() < 1e-12);
+        CHECK(reusing.analyses() == (k < 2 ? 1u : 2u));  // the second matrix reused the first's analysis
+    }
+    // A singular matrix with the same pattern is reported, not silently solved.
+    Sparse Z = Sparse(poisson(10, 3));
+    Z.coeffs() *= 0.0;
+    CHECK_FALSE(reusing.compute(Z));
+}
+
+}  // namespace test_multigrid

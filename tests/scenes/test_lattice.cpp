@@ -7,6 +7,7 @@
 #include "shoal/kernels/cubic_spline.hpp"
 #include "shoal/kernels/wendland.hpp"
 #include "shoal/neighbours/cell_list.hpp"
+#include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
 
 using V = shoal::Vec<double, 2>;
@@ -42,4 +43,27 @@ TEST_CASE("wall boxes surround the fluid with the requested layers and leave the
     }
     CHECK(shoal::wall_layers_for<shoal::CubicSpline<2>>(1.3) == 3);
     CHECK_THROWS_AS(shoal::add_wall_box(p, V(0, 0), V(1, 1), dx, 0, 1000.0), shoal::invalid_argument);
+}
+
+TEST_CASE("the dam-break tank is open at the top unless closed_top puts a lid on it", "[scenes]") {
+    const double dx = 0.1;
+    shoal::DamBreakGeometry g{.column_width = 0.4, .column_height = 0.8, .tank_length = 1.6, .tank_height = 1.2};
+    auto walls_above = [&](bool closed) {
+        g.closed_top = closed;
+        shoal::ParticlesFor<2, double> p;
+        shoal::build_dam_break(p, g, dx, 1000.0, 3);
+        std::size_t walls = 0, above = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p[shoal::field::kind][i] != shoal::ParticleKind::wall) continue;
+            ++walls;
+            if (p[shoal::field::position][i][1] > g.tank_height) ++above;
+        }
+        return std::pair{walls, above};
+    };
+    const auto [open_walls, open_above] = walls_above(false);
+    const auto [closed_walls, closed_above] = walls_above(true);
+    CHECK(open_above == 0);
+    // The lid: 3 layers over the tank and the side walls, (16 + 6) x 3 particles.
+    CHECK(closed_above == 22 * 3);
+    CHECK(closed_walls == open_walls + 22 * 3);
 }

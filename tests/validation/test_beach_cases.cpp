@@ -16,10 +16,14 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/beach_flume.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_beach_cases {
+
 namespace {
 
 using Solver = shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::WaterSand>;
 constexpr double dx = 0.04, period = 1.0, gauge_1 = 0.6, gauge_2 = 0.9;
+constexpr double waves_t_end = 8.0;  // s of waves in the comparisons
 
 shoal::BeachGeometry test_flume(bool seawall) {
     shoal::BeachGeometry g;
@@ -96,6 +100,13 @@ void print(const char* label, const FlumeRun& r) {
                 100 * r.worst_water_density_error);
 }
 
+// The rippled open beach on the test waves, shared by the two test cases that compare against it
+// (ctest runs them in one process: tests/CMakeLists.txt, "shared-run").
+const FlumeRun& rippled_open_beach() {
+    static const FlumeRun run = run_flume(250, false, 0.5, waves_t_end);
+    return run;
+}
+
 void check_conservation(const FlumeRun& r) {
     CHECK(r.sand_count == r.sand_count_0);  // exact: no particle is created or lost (a lost one throws)
     CHECK(r.sand_mass == r.sand_mass_0);
@@ -130,10 +141,9 @@ TEST_CASE("beach: with mu_0 = 1e5 mu_B the still beach holds (RMS profile change
 }
 
 TEST_CASE("beach: tau_B = 750 Pa changes the profile less than 250 Pa and the gauges see the wave-maker period",
-          "[validation][beach]") {
-    const double t_end = 8.0;
-    const auto rippled = run_flume(250, false, 0.5, t_end);
-    const auto smooth = run_flume(750, false, 0.5, t_end);
+          "[validation][beach][shared-run][run-open-beach]") {
+    const auto& rippled = rippled_open_beach();
+    const auto smooth = run_flume(750, false, 0.5, waves_t_end);
     print("open beach, tau_B 250 Pa", rippled);
     print("open beach, tau_B 750 Pa", smooth);
     check_conservation(rippled);
@@ -148,10 +158,9 @@ TEST_CASE("beach: tau_B = 750 Pa changes the profile less than 250 Pa and the ga
 }
 
 TEST_CASE("beach: a seawall lowers the bed at its toe and reflects more wave energy than the open beach",
-          "[validation][beach]") {
-    const double t_end = 8.0;
-    const auto open = run_flume(250, false, 0.5, t_end);
-    const auto wall = run_flume(250, true, 0.5, t_end);
+          "[validation][beach][shared-run][run-open-beach]") {
+    const auto& open = rippled_open_beach();
+    const auto wall = run_flume(250, true, 0.5, waves_t_end);
     print("open beach", open);
     print("seawall", wall);
     check_conservation(wall);
@@ -175,3 +184,5 @@ TEST_CASE("beach: a seawall lowers the bed at its toe and reflects more wave ene
                 r_wall.reflected, r_wall.reflection_coefficient());
     CHECK(r_wall.reflected * r_wall.reflected > r_open.reflected * r_open.reflected);
 }
+
+}  // namespace test_beach_cases

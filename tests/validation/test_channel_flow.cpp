@@ -26,6 +26,9 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/channel.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_channel_flow {
+
 namespace {
 
 constexpr double W = 1e-3, F = 2e-4, rho0 = 1000, across = 20;
@@ -207,3 +210,5 @@ TEST_CASE("the stress-divergence operator leaves an odd-even profile that the Mo
     CHECK(eq5.l2 > 10 * morris.l2);
     CHECK(alternation > 0.1);
 }
+
+}  // namespace test_channel_flow

@@ -16,6 +16,9 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_dam_break {
+
 #ifndef SHOAL_VALIDATION_DATA_DIR
 #error "SHOAL_VALIDATION_DATA_DIR must name ../shared/data/validation"
 #endif
@@ -92,7 +95,7 @@ const DamBreakRun& isph_dam_break() {
 
 }  // namespace
 
-TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[validation][wcsph][dam-break]") {
+TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[validation][wcsph][dam-break][shared-run][run-wcsph-dam-break]") {
     const auto& r = wcsph_dam_break();
     CHECK(r.front_monotone);
     CHECK(r.fluid_lost == 0);
@@ -103,7 +106,7 @@ TEST_CASE("WCSPH dam break: the front advances, no fluid leaves the tank", "[val
 // Martin & Moyce for T <= 3. Not met: the simulated front leads the experiment by up to 10 %
 // around T = 1.2, as inviscid simulations of this experiment commonly do; the gap grows with
 // resolution (12.7 % at a/dx = 40), so it is not a discretisation error.
-TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][wcsph][dam-break][!mayfail]") {
+TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][wcsph][dam-break][!mayfail][shared-run][run-wcsph-dam-break]") {
     CHECK(wcsph_dam_break().max_error < 0.05);
 }
 
@@ -111,7 +114,7 @@ TEST_CASE("WCSPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not m
 // same adaptive dt: the front follows the symplectic run's within 2 % at every output time (both
 // schemes are second order in dt; their gap should be far below the 10 % between either and the
 // experiment).
-TEST_CASE("WCSPH dam break with Verlet time stepping: the front follows the symplectic run within 2 %", "[validation][wcsph][dam-break]") {
+TEST_CASE("WCSPH dam break with Verlet time stepping: the front follows the symplectic run within 2 %", "[validation][wcsph][dam-break][shared-run][run-wcsph-dam-break]") {
     const auto verlet = wcsph_run(shoal::WCSPH<2>::Scheme::verlet, "WCSPH (alpha 0.1, Verlet)");
     const auto& symplectic = wcsph_dam_break();
     CHECK(verlet.fluid_lost == 0);
@@ -132,7 +135,7 @@ TEST_CASE("WCSPH dam break with Verlet time stepping: the front follows the symp
     CHECK(gap < 0.02);
 }
 
-TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][isph][dam-break]") {
+TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][isph][dam-break][shared-run][run-isph-dam-break]") {
     const auto& r = isph_dam_break();
     CHECK(r.front_monotone);
     CHECK(r.front.back().Z > 3.0);
@@ -141,7 +144,7 @@ TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][is
 // Not met: by T = 3, 5 of 1200 fluid particles sit below the floor's face, by at most 7 mm
 // (0.14 dx; the first wall row is 0.5 dx below the face), where the thin surge slides along the
 // floor. A stronger density term (relaxation 0.3) leaves 2. WCSPH loses none.
-TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[validation][isph][dam-break][!mayfail]") {
+TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[validation][isph][dam-break][!mayfail][shared-run][run-isph-dam-break]") {
     const auto& r = isph_dam_break();
     std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3\n", r.fluid_lost);
     CHECK(r.fluid_lost == 0);
@@ -154,13 +157,15 @@ TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[v
 // the two incompressible methods, not a defect of this one (docs/isph_status.md). WCSPH with
 // alpha 0.1 lags the MPS curve by up to 13 % (printed, not checked).
 TEST_CASE("ISPH dam break: front within 5 % of the MPS simulation of Koshizuka & Oka for T <= 3",
-          "[validation][isph][dam-break]") {
+          "[validation][isph][dam-break][shared-run][run-isph-dam-break]") {
     CHECK(isph_dam_break().max_error_mps < 0.05);
 }
 
 // The issue's goal for ISPH. Not met: the front leads Martin & Moyce by up to 17.7 % near
 // T = 1.2 (WCSPH, with artificial viscosity 0.1, by 9.8 %), and Koshizuka & Oka by up to 21.7 %;
 // see docs/isph_status.md.
-TEST_CASE("ISPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][isph][dam-break][!mayfail]") {
+TEST_CASE("ISPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][isph][dam-break][!mayfail][shared-run][run-isph-dam-break]") {
     CHECK(isph_dam_break().max_error < 0.05);
 }
+
+}  // namespace test_dam_break

@@ -12,6 +12,9 @@
 #include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/scenes/lattice.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_hydrostatic {
+
 namespace {
 using V = shoal::Vec<double, 2>;
 
@@ -92,7 +95,7 @@ const HydrostaticErrors& wcsph_tank() {
     return errors;
 }
 
-TEST_CASE("WCSPH hydrostatic tank: pressure is rho g (H - y) and no particle enters a wall", "[validation][wcsph]") {
+TEST_CASE("WCSPH hydrostatic tank: pressure is rho g (H - y) and no particle enters a wall", "[validation][wcsph][shared-run][run-wcsph-tank]") {
     const auto& e = wcsph_tank();
     CHECK(e.pressure < 0.02);
     CHECK(e.penetration <= 0.0);
@@ -102,7 +105,7 @@ TEST_CASE("WCSPH hydrostatic tank: pressure is rho g (H - y) and no particle ent
 // square lattice near the bottom (the same with delta = 0 and with mu = 0) brings it back to
 // about 3e-3 sqrt(gH) by t = 1.5 s: the cubic spline's square lattice is unstable under load.
 // With the quintic spline the target is met (the test below). Kept visible for the cubic.
-TEST_CASE("WCSPH hydrostatic tank: speed below 1e-3 sqrt(gH) (target not yet met)", "[validation][wcsph][!mayfail]") {
+TEST_CASE("WCSPH hydrostatic tank: speed below 1e-3 sqrt(gH) (target not yet met)", "[validation][wcsph][!mayfail][shared-run][run-wcsph-tank]") {
     CHECK(wcsph_tank().speed < 1e-3);
 }
 
@@ -152,3 +155,5 @@ TEST_CASE("ISPH hydrostatic tank: pressure is rho g (H - y), the tank stays stil
     CHECK(e.late_speed < 1e-3);
     CHECK(e.penetration <= 0.0);
 }
+
+}  // namespace test_hydrostatic

@@ -17,6 +17,9 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/channel.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_poiseuille {
+
 namespace {
 
 constexpr double L = 1e-3, F = 2e-4, nu = 1e-6, rho0 = 1000;
@@ -103,3 +106,5 @@ TEST_CASE("ISPH Poiseuille flow with the Wendland kernels: a closed channel's PP
     CHECK(c2 < 0.05);
     CHECK(c4 < 0.05);
 }
+
+}  // namespace test_poiseuille

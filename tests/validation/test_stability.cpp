@@ -17,6 +17,9 @@
 #include "shoal/scenes/dam_break.hpp"
 #include "shoal/scenes/lattice.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_stability {
+
 namespace {
 
 constexpr double g = 9.81, a = 1.0;
@@ -213,3 +216,5 @@ TEST_CASE("ISPH still tank from rest with the adaptive dt stays still at dx = 0.
         CHECK(vmax < 1e-2);
     }
 }
+
+}  // namespace test_stability

@@ -19,6 +19,9 @@
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/lattice.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_two_phase {
+
 namespace {
 using V = shoal::Vec<double, 2>;
 using WaterSand = shoal::Phases<shoal::Newtonian, shoal::Cross>;
@@ -222,3 +225,5 @@ TEST_CASE("Two-phase tank at the extremes: density ratio up to 1:3", "[validatio
         check_stable(i);
     }
 }
+
+}  // namespace test_two_phase

@@ -19,6 +19,9 @@
 #include "shoal/rheology/bingham.hpp"
 #include "shoal/scenes/lattice.hpp"
 
+// One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
+namespace test_yield_collapse {
+
 namespace {
 using V = shoal::Vec<double, 2>;
 using Law = shoal::Bingham<shoal::BiViscous>;
@@ -112,3 +115,5 @@ TEST_CASE("yield-stress collapse: above the critical tau_B nothing flows after t
                 t_settle, standing.late_displacement, 0.1 * dx);
     CHECK(standing.late_displacement < 0.1 * dx);
 }
+
+}  // namespace test_yield_collapse

@@ -219,6 +219,48 @@ private:
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
+/// \brief Eigen's SparseLU that skips the symbolic analysis (column ordering, elimination tree)
+/// when a matrix has the sparsity pattern of the previous one, as the PPE of a still tank has
+/// from step to step: the numerical factorisation is then the same as a full `compute`.
+template <class S>
+class PatternReusingLU {
+public:
+    using matrix_type = Eigen::SparseMatrix<S>;
+
+    /// Factorises A; true when it succeeded and is usable (see `factorised`).
+    bool compute(const matrix_type& A) {
+        const bool same = analysed_ && A.isCompressed() && A.rows() == rows_ && std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) &&
+                          A.nonZeros() == static_cast<Eigen::Index>(inner_.size()) &&
+                          std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
+        if (!same) {
+            lu_.analyzePattern(A);
+            ++analyses_;
+            rows_ = A.rows();
+            outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+            inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+            analysed_ = A.isCompressed();  // (an uncompressed matrix's index arrays have gaps: no reuse)
+        }
+        lu_.factorize(A);
+        return factorised();
+    }
+    template <class Rhs>
+    auto solve(const Rhs& b) const {
+        return lu_.solve(b);
+    }
+    /// SparseLU flags only exactly zero pivots; a near-singular matrix (a splash clump whose
+    /// symmetric-gradient rows nearly cancel) overflows instead, so the determinant is checked too.
+    bool factorised() const { return lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()); }
+    /// How many symbolic analyses the factorisations so far took.
+    std::size_t analyses() const { return analyses_; }
+
+private:
+    Eigen::SparseLU<matrix_type> lu_;
+    bool analysed_ = false;
+    std::size_t analyses_ = 0;
+    Eigen::Index rows_ = 0;
+    std::vector<typename matrix_type::StorageIndex> outer_, inner_;
+};
+
 /// \brief AMG on the Z-matrix part, sparse LU on the block of non-Z rows (see the file comment).
 template <class S>
 class SurfaceBlockAMG {
@@ -234,8 +276,7 @@ public:
         direct_ = n <= amg_.coarse_size;
         if (direct_) {
             block_.clear();
-            lu_.compute(Eigen::SparseMatrix<S>(A));
-            info_ = lu_factorised() ? Eigen::Success : Eigen::NumericalIssue;
+            info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
         A_ = A;
@@ -286,10 +327,7 @@ public:
             amg_.compute(M);
             SHOAL_OMP(section)
             {
-                if (!block_.empty()) {
-                    lu_.compute(B);
-                    block_ok = lu_factorised();
-                }
+                if (!block_.empty()) block_ok = lu_.compute(B);
             }
         }
         info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
@@ -312,13 +350,9 @@ public:
     std::size_t block_size() const { return block_.size(); }
 
 private:
-    // SparseLU flags only exactly zero pivots; a near-singular matrix (a splash clump whose
-    // symmetric-gradient rows nearly cancel) overflows instead, so the determinant is checked too.
-    bool lu_factorised() const { return lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()); }
-
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
     AggregationAMG<S> amg_;
-    Eigen::SparseLU<Eigen::SparseMatrix<S>> lu_;
+    PatternReusingLU<S> lu_;
     std::vector<int> block_;
     bool direct_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;

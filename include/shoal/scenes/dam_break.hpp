@@ -28,6 +28,10 @@ struct DamBreakGeometry {
     double column_height = 2.0;
     double tank_length = 4.0;
     double tank_height = 3.0;
+    /// A lid of wall particles on the tank (a closed box). Open by default, as in the
+    /// experiments; a lid keeps a jet that runs up the far wall inside the tank, where over an
+    /// open top it would leave the tank or creep round the wall's top end into its layers.
+    bool closed_top = false;
 
     void validate() const {
         require_positive("column_width", column_width);
@@ -41,7 +45,8 @@ struct DamBreakGeometry {
 };
 
 /// \brief Fills `particles` with the 2D dam break: the column on the lattice of spacing dx, and
-/// `layers` layers of wall particles around the tank (open top). `mass` as in add_fluid_block.
+/// `layers` layers of wall particles around the tank (open top unless `g.closed_top`). `mass` as
+/// in add_fluid_block.
 /// Returns a closed domain around the tank and its walls, up to twice the tank's height: given
 /// to the solver, it turns a particle thrown out of the tank into a diagnosed failure.
 template <class P>
@@ -55,7 +60,7 @@ Domain<2, typename P::scalar_type> build_dam_break(P& particles, const DamBreakG
     if (g.column_width < 2 * dx || g.column_height < 2 * dx)
         throw_invalid("dx", dx, "at most half the column width and height");
     add_fluid_block(particles, V(0, 0), V(S(g.column_width), S(g.column_height)), S(dx), S(rho0), 0, S(mass));
-    add_wall_box(particles, V(0, 0), V(S(g.tank_length), S(g.tank_height)), S(dx), layers, S(rho0), true, S(mass));
+    add_wall_box(particles, V(0, 0), V(S(g.tank_length), S(g.tank_height)), S(dx), layers, S(rho0), !g.closed_top, S(mass));
     const S margin = S((layers + 1) * dx);
     return Domain<2, S>{V(-margin, -margin), V(S(g.tank_length) + margin, S(2 * g.tank_height)), {Boundary::closed, Boundary::closed}};
 }

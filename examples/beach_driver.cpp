@@ -1,0 +1,16 @@
+// The beach drivers' main, compiled once into the library both drivers link (examples/CMakeLists.txt).
+#include "beach_driver.hpp"
+
+namespace beach {
+
+int main(int argc, char** argv, const char* program, const char* about, Options opt) {
+    return shoal::driver_main(program, [&] {
+        if (!parse(argc, argv, program, about, opt)) return 0;
+        if (opt.threads > 0) shoal::set_threads(opt.threads);
+        if (opt.solver == "wcsph") return simulate<shoal::WCSPH<2, double, shoal::CubicSpline, shoal::CellList, shoal::WaterSand>>(program, opt);
+        std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
+        return simulate<shoal::ConsistentISPH<2, double, shoal::QuinticSpline, shoal::WaterSand>>(program, opt);
+    });
+}
+
+}  // namespace beach
