@@ -13,7 +13,10 @@ else()
   message(WARNING "nanoflann.hpp not found (Debian package libnanoflann-dev): the peer benchmark is left out")
 endif()
 
-add_executable(bench_step bench_step.cpp)
+# The solver-step benchmarks are the slowest programs to compile (about 2 and 1 minutes) and are
+# only ever run by hand: built by `cmake --build build --target bench`, not by default. CI checks
+# that they compile (clang -fsyntax-only, .ci/run).
+add_executable(bench_step EXCLUDE_FROM_ALL bench_step.cpp)
 target_link_libraries(bench_step PRIVATE shoal::shoal shoal_warnings benchmark::benchmark)
 
 # The speed-versus-accuracy study (docs/accuracy/accuracy_vs_cost.md); its reduced grid runs as a test.
@@ -36,10 +39,12 @@ elseif(SHOAL_BUILD_TESTS)
   set_tests_properties(bench_accuracy_vs_cost_reduced PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
-add_executable(viscous_step_trade viscous_step_trade.cpp)
+add_executable(viscous_step_trade EXCLUDE_FROM_ALL viscous_step_trade.cpp)
 target_link_libraries(viscous_step_trade PRIVATE shoal::shoal shoal_warnings)
 
-# Benchmarks are built with the tests but never run as timed tests; run them by hand:
+# Benchmarks are never run as timed tests; build them all with `cmake --build build --target bench`
+# and run them by hand:
 #   build/bench/bench_kernels   build/bench/bench_neighbours   build/bench/bench_step   build/bench/viscous_step_trade
 #   build/bench/accuracy_vs_cost --out docs/accuracy   (about 25 minutes; docs/accuracy/accuracy_vs_cost.md)
-add_custom_target(bench DEPENDS bench_kernels bench_neighbours bench_step accuracy_vs_cost viscous_step_trade)
+add_custom_target(bench)
+add_dependencies(bench bench_kernels bench_neighbours bench_step accuracy_vs_cost viscous_step_trade)
