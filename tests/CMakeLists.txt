@@ -33,10 +33,6 @@ endif()
 add_executable(test_validation ${_validation_sources})
 target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
 target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
-# Test cases tagged [shared-run] check one expensive simulation from several sides (a static run
-# in the test file). ctest would start a process per test case and redo the run in each, so each
-# group, tagged [run-NAME], is one ctest entry running all its test cases in one process; a
-# [!mayfail] case in it reports its failure without failing the entry.
 # The two largest test executables are unity builds: their files instantiate the same solver
 # compositions, which one translation unit compiles once (build time; each file keeps its helpers
 # in a namespace of its own). Switch off for quicker rebuilds while editing one test file.
@@ -44,12 +40,23 @@ option(SHOAL_UNITY_BUILD_TESTS "Compile test_validation and test_integrators as 
 if(SHOAL_UNITY_BUILD_TESTS)
   set_target_properties(test_validation test_integrators PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
+# Test cases tagged [shared-run] check one expensive simulation from several sides (a static run
+# in the test file). ctest would start a process per test case and redo the run in each, so each
+# group, tagged [run-NAME], is one ctest entry running all its test cases in one process; a
+# [!mayfail] case in it reports its failure without failing the entry.
 catch_discover_tests(test_validation TEST_SPEC "~[shared-run]" TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests
                      PROPERTIES LABELS "validation" ENVIRONMENT "OMP_NUM_THREADS=1")
-set(_shared_runs wcsph-tank open-beach)
-if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
-  list(APPEND _shared_runs wcsph-dam-break isph-dam-break)
-endif()
+# The groups are read from the sources, so that no tagged case is left out of both lists.
+set(_shared_runs "")
+foreach(source IN LISTS _validation_sources)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${source}")  # a new tag re-runs CMake
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${source}" _tagged REGEX "\\[shared-run\\]\\[run-[a-z0-9-]+\\]")
+  foreach(line IN LISTS _tagged)
+    string(REGEX MATCH "\\[run-([a-z0-9-]+)\\]" _match "${line}")
+    list(APPEND _shared_runs "${CMAKE_MATCH_1}")
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES _shared_runs)
 foreach(run IN LISTS _shared_runs)
   add_test(NAME "test_validation:[run-${run}]" COMMAND test_validation "[run-${run}]" -w NoTests)
   # COST: ctest -j starts the costliest tests first, so that none of these long ones is left to
