@@ -229,16 +229,21 @@ public:
 
     /// Factorises A; true when it succeeded and is usable (see `factorised`).
     bool compute(const matrix_type& A) {
-        const bool same = analysed_ && A.isCompressed() && A.rows() == rows_ && std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) &&
-                          A.nonZeros() == static_cast<Eigen::Index>(inner_.size()) &&
-                          std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
+        const auto* outer = A.outerIndexPtr();
+        const auto* inner = A.innerIndexPtr();
+        const bool same = A.isCompressed() && std::equal(outer_.begin(), outer_.end(), outer, outer + A.outerSize() + 1) &&
+                          std::equal(inner_.begin(), inner_.end(), inner, inner + A.nonZeros());
         if (!same) {
             lu_.analyzePattern(A);
             ++analyses_;
-            rows_ = A.rows();
-            outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-            inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-            analysed_ = A.isCompressed();  // (an uncompressed matrix's index arrays have gaps: no reuse)
+            // The pattern to compare the next matrix with (none for an uncompressed matrix, whose
+            // index arrays have gaps).
+            outer_.clear();
+            inner_.clear();
+            if (A.isCompressed()) {
+                outer_.assign(outer, outer + A.outerSize() + 1);
+                inner_.assign(inner, inner + A.nonZeros());
+            }
         }
         lu_.factorize(A);
         return factorised();
@@ -255,9 +260,7 @@ public:
 
 private:
     Eigen::SparseLU<matrix_type> lu_;
-    bool analysed_ = false;
     std::size_t analyses_ = 0;
-    Eigen::Index rows_ = 0;
     std::vector<typename matrix_type::StorageIndex> outer_, inner_;
 };
 
