@@ -45,6 +45,7 @@ int simulate(const Options& opt) {
     typename Solver::Options so;
     shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
+    if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.scheme; }) so.scheme = opt.wcsph_scheme == "verlet" ? Solver::Scheme::verlet : Solver::Scheme::symplectic;
     typename Solver::state_type state;
     auto solver = shoal::make_dam_break<Solver>(state, so, opt.geometry);  // closed: a particle thrown out of the tank stops the run with exit code 3

@@ -24,6 +24,7 @@ struct Options : examples::RunControl {
     shoal::DamBreakGeometry geometry{};
     std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
     double alpha = 0.02;        // WCSPH artificial viscosity
+    double wall_clearance = 0.5;  // ConsistentISPH's wall contact (boundary/wall_contact.hpp), in dx
 };
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
@@ -52,6 +53,9 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .text("out", opt.out, "output folder")
         .text("validation-data", opt.data_dir, "folder with the Martin & Moyce table, for front.png")
         .text("probe-heights", opt.probe_heights, "heights (m, comma-separated) of pressure sensors on the downstream wall; writes wall_pressure.csv (t,y,p)")
+        .number("wall-clearance", opt.wall_clearance,
+                "ISPH (consistent operator): a fluid particle closer than this many dx to a wall particle loses its approach velocity",
+                1e-3, 1.0)
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .choice("wcsph-scheme", opt.wcsph_scheme, "WCSPH time integration: symplectic (two rate evaluations per step) or verlet (one)",
                 {"symplectic", "verlet"});

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/scenes/dam_break.hpp"
@@ -287,9 +288,49 @@ TEST_CASE("ConsistentISPH: splash droplets take the ambient pressure and fall fr
     CHECK(worst_velocity < 1e-12);
 
     o.laplacian.droplet_size = 0;  // every fluid particle an unknown: the lone particle's row is empty
+    o.laplacian.splash_neighbours = -1;
     auto [unguarded, unused] = scene(o);
     Solver plain(o);
     CHECK_THROWS_AS(plain.step(unguarded, dt), shoal::numerical_failure);
+}
+
+// Splash particles (ConsistentLaplacian::splash_neighbours): a particle whose only neighbour links
+// it to the water. Above a still tank (quintic support 3.9 dx), B stands 3 dx above the top layer
+// (its neighbours: 5 top-layer particles and A) and A 3.5 dx above B (its one neighbour: B), so A
+// and B are no droplet. A takes P = 0; the others are solved as before.
+TEST_CASE("ConsistentISPH: a particle with one neighbour takes the ambient pressure", "[isph][pressure]") {
+    using Solver = shoal::ConsistentISPH<2>;
+    const double dx = 0.02, depth = 0.2, dt = 1e-4;
+    auto run = [&](int splash_neighbours) {
+        Solver::Options o;
+        o.sph.dx = dx;
+        o.laplacian.splash_neighbours = splash_neighbours;
+        Solver::state_type state;
+        const double mass = shoal::lattice_mass<shoal::QuinticSpline<2>>(dx, o.sph.h(), o.sph.rho0);
+        shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, depth), dx, o.sph.rho0, 0, mass);
+        shoal::add_wall_box(state.particles, V(0, 0), V(0.4, 0.6), dx, 3, o.sph.rho0, true, mass);
+        const std::size_t b = state.particles.size();
+        const double top = depth - 0.5 * dx;  // the top layer's particles
+        shoal::add_fluid_block(state.particles, V(0.2, top + 3 * dx - 0.5 * dx), V(0.2 + dx, top + 3 * dx + 0.5 * dx), dx, o.sph.rho0, 0, mass);
+        shoal::add_fluid_block(state.particles, V(0.2, top + 6.5 * dx - 0.5 * dx), V(0.2 + dx, top + 6.5 * dx + 0.5 * dx), dx, o.sph.rho0, 0,
+                               mass);
+        REQUIRE(state.particles.size() == b + 2);
+        Solver solver(o);
+        solver.step(state, dt);
+        const auto P = state.particles[shoal::field::pressure];
+        double p_max = 0;
+        for (std::size_t i = 0; i < state.particles.size(); ++i) p_max = std::max(p_max, std::abs(P[i]));
+        return std::tuple{solver.last_solve().converged, P[b + 1], p_max};
+    };
+    const auto [converged, p_a, p_max] = run(2);
+    const auto [converged_plain, p_a_plain, p_max_plain] = run(-1);
+    const double hydrostatic = 1000 * 9.81 * depth;
+    std::printf("one-neighbour particle: P_A = %.3g Pa with the rule (%.3g without), |P| max %.4g Pa (%.4g without; rho g H = %.4g)\n",
+                p_a, p_a_plain, p_max, p_max_plain, hydrostatic);
+    CHECK(converged);
+    CHECK(converged_plain);
+    CHECK(p_a == 0.0);
+    CHECK(p_max < 1.5 * hydrostatic);
 }
 
 }  // namespace test_isph_components

@@ -141,10 +141,10 @@ TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][is
     CHECK(r.front.back().Z > 3.0);
 }
 
-// Not met: by T = 3, 5 of 1200 fluid particles sit below the floor's face, by at most 7 mm
-// (0.14 dx; the first wall row is 0.5 dx below the face), where the thin surge slides along the
-// floor. A stronger density term (relaxation 0.3) leaves 2. WCSPH loses none.
-TEST_CASE("ISPH dam break: no fluid particle crosses a wall face (not met)", "[validation][isph][dam-break][!mayfail][shared-run][run-isph-dam-break]") {
+// ConsistentISPH's wall contact (boundary/wall_contact.hpp) keeps every particle inside: without
+// it (NoWallContact, as before session 15) one fluid particle sat past a wall face at T = 3,
+// where the thin surge slides along the floor. WCSPH loses none.
+TEST_CASE("ISPH dam break: no fluid particle crosses a wall face", "[validation][isph][dam-break][walls][shared-run][run-isph-dam-break]") {
     const auto& r = isph_dam_break();
     std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3\n", r.fluid_lost);
     CHECK(r.fluid_lost == 0);

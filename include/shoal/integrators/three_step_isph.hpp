@@ -37,6 +37,7 @@
 
 #include "shoal/boundary/free_surface.hpp"
 #include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/boundary/wall_contact.hpp"
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
@@ -74,11 +75,12 @@ namespace shoal {
 /// \tparam FreeSurface     DensityRatioSurface, PositionDivergenceSurface or NoFreeSurface
 /// \tparam Shifting        NoShifting (the paper's) or FickianShifting
 /// \tparam Laplacian       MorrisLaplacian (the paper's) or ConsistentLaplacian
+/// \tparam WallContact     NoWallContact (the paper's) or WallCollision (boundary/wall_contact.hpp)
 template <int Dim, class Scalar = double, template <int, class> class KernelT = CubicSpline,
           template <int, class> class SearchT = CellList, class Rheology = Newtonian,
           class PressureSolver = EigenBiCGSTAB<Eigen::IncompleteLUT>, class Viscous = StressDivergence,
           class Source = DensityInvariantSource, class FreeSurface = DensityRatioSurface,
-          class Shifting = NoShifting, class Laplacian = MorrisLaplacian>
+          class Shifting = NoShifting, class Laplacian = MorrisLaplacian, class WallContact = NoWallContact>
 class ThreeStepISPH {
     // Measured on the dam break (dx = 0.05 m): Jacobi sweeps on the consistent operator's rows,
     // which are not diagonally dominant, diverge in the first step (dt collapses to 1e-7 s and
@@ -112,6 +114,7 @@ public:
         FreeSurface free_surface{};
         Shifting shifting{};
         Laplacian laplacian{};
+        WallContact wall_contact{};
         double cfl = 0.2;  ///< C in dt <= C h / |V|max
         /// C_p in dt <= C_p h / sqrt(P_max / rho): the wall coupling makes a still tank unstable
         /// above dt = (0.69-0.76) h / sqrt(g H) (measured, ConsistentISPH, cubic spline, depth H =
@@ -127,6 +130,7 @@ public:
             free_surface.validate();
             shifting.validate();
             laplacian.validate();
+            wall_contact.validate();
             require_in_range("cfl", cfl, 1e-6, 1.0);
             require_in_range("pressure_cfl", pressure_cfl, 1e-6, 1.0);
         }
@@ -141,6 +145,8 @@ public:
     /// \brief The implicit viscous step's last solve (ImplicitMorrisViscosity only; empty otherwise).
     [[nodiscard]] const SolveReport& last_viscous_solve() const { return last_viscous_solve_; }
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
+    /// \brief Fluid particles whose velocity the wall-contact policy changed in the last step.
+    [[nodiscard]] std::size_t last_wall_contacts() const { return last_wall_contacts_; }
 
     /// \brief Stability limits: CFL (C h/|V|max), viscous (0.125 h^2 rho0/mu_max), body force (0.25 sqrt(h/|g|)).
     [[nodiscard]] TimeStepLimits limits(const state_type& state) const {
@@ -233,6 +239,12 @@ public:
         pressure_gradient(m, P, accel_);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] -= S_dt * accel_[i];
+        // A fluid particle that has come too close to a wall particle (at r*) loses its
+        // wall-normal approach velocity before the position update (WallContact policy).
+        if constexpr (WallContact::enabled) {
+            options_.wall_contact.apply(hood_, std::span<const unsigned char>(is_fluid_), v, options_.sph.dx, wall_contact_);
+            last_wall_contacts_ = static_cast<std::size_t>(std::count(wall_contact_.begin(), wall_contact_.end(), 1));
+        }
 
         // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)).
         for (std::size_t i = 0; i < n; ++i)
@@ -616,7 +628,6 @@ private:
         const std::size_t n = neighbour_count_.size();
         droplet_.assign(n, 0);
         const auto limit = static_cast<std::size_t>(options_.laplacian.droplet_size);
-        if (limit == 0) return;
         auto small = [&](std::size_t i) { return is_fluid_[i] && neighbour_count_[i] + 1 < limit; };
         auto& cluster = droplet_cluster_;
         for (std::size_t seed = 0; seed < n; ++seed) {
@@ -635,6 +646,9 @@ private:
             if (closed && cluster.size() < limit)
                 for (std::size_t i : cluster) droplet_[i] = 1;
         }
+        const int sparse = options_.laplacian.splash_neighbours;
+        for (std::size_t i = 0; i < n; ++i)
+            if (is_fluid_[i] && static_cast<int>(neighbour_count_[i]) <= sparse) droplet_[i] = 1;
     }
 
     // b_k -= sum_f V_f b_f / sum_f V_f over the fluid unknowns but the pinned one (V_f = m_f / rho*_f).
@@ -752,7 +766,8 @@ private:
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
-    std::vector<unsigned char> wall_released_, consistent_rows_, droplet_;
+    std::vector<unsigned char> wall_released_, consistent_rows_, droplet_, wall_contact_;
+    std::size_t last_wall_contacts_ = 0;
     std::vector<std::size_t> droplet_cluster_;
     std::vector<std::uint32_t> neighbour_count_;
     std::vector<std::size_t> particle_of_;
@@ -780,8 +795,9 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
 /// by default (`PressureSolver`).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
-          class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>>
+          class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>,
+          class WallContact = WallCollision>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, PressureSolver, Viscous,
-                                     StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian>;
+                                     StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian, WallContact>;
 
 }  // namespace shoal

@@ -42,9 +42,19 @@ struct ConsistentLaplacian {
     /// tight clump of four: singular to round-off), and a droplet in free fall is at ambient
     /// pressure anyway. 0 keeps every fluid particle an unknown.
     int droplet_size = 8;
+    /// A fluid particle with this many neighbours or fewer (fluid and wall, within the kernel
+    /// support) is a splash particle and takes the ambient P = 0 too, even where a chain of
+    /// neighbours links it to the bulk (so the droplet rule above does not apply): a particle
+    /// whose only neighbour is j sees P_i + P_j alone in its gradient, and the pair's difference
+    /// mode is then nearly free. Measured: a pair 1.8 dx apart at the tip of a jet (dam break
+    /// under a lid, dx = 0.02 m, t = 0.8805 s), linked to the jet through one of its members,
+    /// took P = +-9.5e12 Pa in a converged solve. A particle at a flat free surface has 12 or more
+    /// neighbours with the usual h/dx, at a convex corner 8 or more. -1 keeps them unknowns.
+    int splash_neighbours = 2;
     void validate() const {
         require_in_range("laplacian morris_blend", morris_blend, 0.0, 1.0);
         require_in_range("laplacian droplet_size", droplet_size, 0, 1000);
+        require_in_range("laplacian splash_neighbours", splash_neighbours, -1, 1000);
     }
 };
 

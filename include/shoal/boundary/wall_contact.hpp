@@ -1,0 +1,93 @@
+#pragma once
+/// \file
+/// \brief Wall-contact policies: what keeps a fast fluid particle from entering the wall
+/// particles when the pressure alone does not.
+///
+/// A particle wall is a lattice of particles, not a surface: the pressure that the projection
+/// builds between a fluid particle and the wall is the only thing that stops the particle, and
+/// in a jet that runs up a wall at 10 m/s or more it does not (docs/isph_status.md, session 14:
+/// 13 particles of a dam break's run-up end inside the far wall's first particle layer, and the
+/// pressure rows there then lose their consistency).
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "shoal/core/errors.hpp"
+#include "shoal/core/vec.hpp"
+
+namespace shoal {
+
+/// \brief No contact constraint: walls act through the pressure (and viscous) sums only.
+struct NoWallContact {
+    static constexpr bool enabled = false;
+    void validate() const {}
+};
+
+/// \brief A particle-wall collision in the manner of the MPS method's collision model
+/// (Koshizuka, Nobe & Oka 1998, Int. J. Numer. Meth. Fluids 26; Lee et al. 2011, Comput.
+/// Methods Appl. Mech. Engrg. 200), with a smooth normal instead of the pair direction.
+///
+/// A fluid particle i closer than `clearance` dx to a wall particle, and moving towards the wall
+/// relative to it, loses its wall-normal relative velocity (restitution e = 0) or has it
+/// reversed with e > 0:
+/// \f[ v_i \leftarrow v_i - (1 + e)\,\min(0,\, (v_i - u_w)\cdot n_i)\, n_i, \qquad
+///     n_i = \frac{\sum_w W_{iw}\,(r_i - r_w)}{|\sum_w W_{iw}\,(r_i - r_w)|}, \qquad
+///     u_w = \frac{\sum_w W_{iw}\, v_w}{\sum_w W_{iw}}, \f]
+/// the sums over the wall particles w in i's kernel support. The kernel-weighted normal points
+/// from the wall into the fluid and, on a flat wall, along the wall normal: the tangential
+/// velocity is kept (the pair direction r_iw of the nearest wall particle would tilt the impulse
+/// along a lattice wall and brake a particle sliding along it). A particle at rest next to a wall
+/// sits dx from the first wall layer, so with the default clearance of 0.5 dx the constraint
+/// acts only on a particle that has already come halfway into the gap, and costs a still tank
+/// nothing (tests/integrators/test_wall_contact.cpp).
+struct WallCollision {
+    static constexpr bool enabled = true;
+    double clearance = 0.5;    ///< trigger distance to the nearest wall particle, in units of dx
+    double restitution = 0.0;  ///< e: 0 removes the approach, 1 reflects it
+
+    void validate() const {
+        require_in_range("wall_contact clearance", clearance, 1e-3, 1.0);
+        require_in_range("wall_contact restitution", restitution, 0.0, 1.0);
+    }
+
+    /// \brief Applies the constraint to the fluid velocities `v` at the neighbour lists' current
+    /// positions; `contact[i]` is set to 1 where particle i's velocity changed, 0 elsewhere.
+    /// Each particle changes only its own velocity and reads only wall velocities, so the result
+    /// does not depend on the thread count.
+    template <class Hood, class Scalar, int Dim>
+    void apply(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
+               std::vector<unsigned char>& contact) const {
+        using vec_type = Vec<Scalar, Dim>;
+        const Scalar trigger = static_cast<Scalar>(clearance) * dx;
+        const Scalar trigger_sq = trigger * trigger;
+        const auto e = static_cast<Scalar>(restitution);
+        contact.assign(v.size(), 0);
+        Hood::parallel_for(v.size(), [&](std::size_t i) {
+            if (!is_fluid[i]) return;
+            Scalar nearest_sq = std::numeric_limits<Scalar>::max(), weight = 0;
+            vec_type offset = vec_type::Zero(), wall_velocity = vec_type::Zero();
+            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
+                if (is_fluid[w]) return;
+                nearest_sq = std::min(nearest_sq, r2);
+                const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+                weight += W;
+                offset += W * r_iw;
+                wall_velocity += W * v[w];
+            });
+            if (nearest_sq >= trigger_sq || !(weight > Scalar(0))) return;
+            const Scalar length = offset.norm();
+            if (!(length > Scalar(0))) return;
+            const vec_type n = offset / length;
+            const Scalar approach = (v[i] - wall_velocity / weight).dot(n);
+            if (approach >= Scalar(0)) return;
+            v[i] -= (Scalar(1) + e) * approach * n;
+            contact[i] = 1;
+        });
+    }
+};
+
+}  // namespace shoal
