@@ -27,12 +27,15 @@ constexpr double L = 1e-3, F = 2e-4, nu = 1e-6, rho0 = 1000;
 double analytic(double y, double t) { return shoal::poiseuille_velocity(y, t, L, F, nu); }
 
 // Relative L2 error of the x-velocity of the fluid particles at the given times.
+// `verlet`: WCSPH's Verlet time stepping instead of the symplectic scheme.
 template <class Solver>
-std::vector<double> poiseuille_errors(int across, const std::vector<double>& times) {
+std::vector<double> poiseuille_errors(int across, const std::vector<double>& times, bool verlet = false) {
     const double dx = L / across;
     typename Solver::Options o;
     shoal::configure_channel(o, dx, rho0, F, /*max_velocity=*/F * L * L / (8 * nu));
     o.rheology.mu = nu * rho0;
+    if constexpr (requires { o.scheme; })
+        if (verlet) o.scheme = Solver::Scheme::verlet;
     typename Solver::state_type state;
     const int layers = shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx);
     const auto domain = shoal::build_channel(state.particles, shoal::ChannelGeometry{.width = L}, dx, rho0, layers);
@@ -74,6 +77,24 @@ TEST_CASE("WCSPH Poiseuille flow matches the transient series and converges with
     CHECK(errors[2].back() < errors[1].back());
     for (const auto& e : errors)
         for (double v : e) CHECK(v < 0.1);  // transient profiles follow the series too
+}
+
+// Verlet's leapfrog takes the viscous term at step n-1 (wcsph.hpp): with it taken at step n, the
+// centred step amplified the viscous term and this channel blew up (L2 error 1.6e3 at 10 across
+// by t = 0.2 s; at 20 across the density bound stopped the run within 0.064 s).
+TEST_CASE("WCSPH Poiseuille flow with Verlet time stepping matches the transient series", "[validation][wcsph][poiseuille]") {
+    const std::vector<double> times = {0.1, 1.0};
+    std::vector<std::vector<double>> errors;
+    for (int across : {10, 20}) {
+        errors.push_back(poiseuille_errors<shoal::WCSPH<2>>(across, times, /*verlet=*/true));
+        std::printf("Poiseuille, WCSPH Verlet, %d particles across: relative L2 error of u at t = 0.1, 1 s: %.2e %.2e "
+                    "(steady tolerance 2e-2 at 20 across)\n",
+                    across, errors.back()[0], errors.back()[1]);
+    }
+    CHECK(errors[1].back() < 0.02);
+    CHECK(errors[1].back() < errors[0].back());
+    for (const auto& e : errors)
+        for (double v : e) CHECK(v < 0.1);
 }
 
 TEST_CASE("ISPH Poiseuille flow matches the transient series", "[validation][isph][poiseuille]") {

@@ -270,4 +270,24 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
     });
 }
 
+/// \brief No-slip ghost velocities \f$ 2 u_w - \sum_f v_f W_{wf} / \sum_f W_{wf} \f$ (as in
+/// update_wall_state) from the velocities `v` (fluid and wall), for a term that needs them at
+/// other velocities than the particles' current ones; u_w where no fluid is near.
+template <class Hood, int Dim, class Scalar>
+void wall_ghost_velocities(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<const Vec<Scalar, Dim>> v,
+                           std::span<Vec<Scalar, Dim>> ghost) {
+    Hood::parallel_for(v.size(), [&](std::size_t w) {
+        if (is_fluid[w]) return;
+        Scalar wsum = 0;
+        Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero();
+        hood.search().for_each_neighbour(w, [&](std::size_t f, const Vec<Scalar, Dim>&, Scalar r2) {
+            if (!is_fluid[f]) return;
+            const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+            wsum += W;
+            vsum += W * v[f];
+        });
+        ghost[w] = wsum > Scalar(0) ? Vec<Scalar, Dim>(Scalar(2) * v[w] - vsum / wsum) : v[w];
+    });
+}
+
 }  // namespace shoal

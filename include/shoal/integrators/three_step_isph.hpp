@@ -793,7 +793,9 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
 /// (the paper's stress divergence leaves odd-even velocity modes undamped). The pressure system is
 /// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
-/// by default (`PressureSolver`).
+/// by default (`PressureSolver`). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
+/// out of the wall particles: without it, a dam break's run-up ends inside the far wall's first
+/// particle layer and the pressure rows there lose their consistency (docs/isph_status.md).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>,
           class WallContact = WallCollision>

@@ -17,7 +17,11 @@
 /// \f$ \rho^{n+1} = \rho^{n-1} + 2\Delta t\, D^n \f$, \f$ r^{n+1} = r^n + \Delta t\, v^n +
 /// \tfrac12\Delta t^2 a^n \f$, with an Euler step (\f$ v^{n+1} = v^n + \Delta t\, a^n \f$, the same
 /// for \f$ \rho \f$) every `verlet_euler_every` steps and on the first, which keeps the leapfrog's
-/// even and odd steps from drifting apart (Monaghan 1994).
+/// even and odd steps from drifting apart (Monaghan 1994). In the leapfrog steps the physical
+/// viscous term is taken at \f$ v^{n-1} \f$, so that it advances by a forward-Euler step of 2 dt
+/// from the velocity it is added to: the centred step \f$ v^{n-1} + 2\Delta t\, \nu L v^n \f$ is
+/// unstable for a diffusive term at any dt (Richardson's scheme), and the viscous Poiseuille
+/// channel blew up with it (docs/benchmarks.md).
 ///
 /// Several phases (`Rheology = Phases<...>`, rheology/phases.hpp): each phase has its own
 /// rho0 and Tait stiffness \f$ B_k = c_0^2\rho_{0,k}/\gamma \f$ (one c0); continuity takes the
@@ -269,8 +273,8 @@ private:
         const auto a = p[field::acceleration];
         const auto drho = p[field::density_rate];
         set_boundary_velocity(p, state.time, dt_in);
-        compute_rates(p);
         const bool euler = state.step % static_cast<std::size_t>(options_.verlet_euler_every) == 0;
+        compute_rates(p, /*lagged_viscosity=*/!euler);
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             x_old[i] = x[i];
             if (!is_fluid_[i]) return;
@@ -337,7 +341,9 @@ private:
     }
 
     // Fills acceleration and density rate at the current positions, velocities and densities.
-    void compute_rates(particles_type& p) {
+    // `lagged_viscosity` (Verlet's leapfrog steps): the physical viscous term from the fluid's
+    // velocities at step n-1 (field velocity_old), the walls' ghost velocities from the same.
+    void compute_rates(particles_type& p, bool lagged_viscosity = false) {
         const std::size_t n = p.size();
         const auto x = p[field::position];
         const auto v = p[field::velocity];
@@ -372,6 +378,19 @@ private:
             a[i] = is_fluid_[i] ? g : vec_type::Zero();
             drho[i] = 0;
         });
+        // The velocities the physical viscous term sees, and the walls' no-slip ghost velocities.
+        std::span<const vec_type> vv = v;
+        std::span<const vec_type> ghost = walls_.ghost_velocity;
+        if (viscous && lagged_viscosity) {
+            const auto v_then = p[field::velocity_old];
+            lagged_velocity_.resize(n);
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) { lagged_velocity_[i] = is_fluid_[i] ? v_then[i] : v[i]; });
+            lagged_ghost_.resize(n);
+            wall_ghost_velocities(hood_, std::span<const unsigned char>(is_fluid_), std::span<const vec_type>(lagged_velocity_),
+                                  std::span<vec_type>(lagged_ghost_));
+            vv = lagged_velocity_;
+            ghost = lagged_ghost_;
+        }
         // Each pair once, added to both particles (walls take nothing): with grad_j W_ji =
         // -grad_i W_ij the pressure, artificial-viscosity, continuity and Morris terms of j are
         // those of i with m_i for m_j and the sign of the vector terms flipped. Per pair one
@@ -383,7 +402,7 @@ private:
             if (viscous) {
                 const PhaseTable<Rheology> table{options_.rheology, options_.sph.rho0};
                 detail::particle_viscosities<false>(
-                    hood_, std::span<const Scalar>(m), std::span<const vec_type>(v), std::span<const Scalar>(rho),
+                    hood_, std::span<const Scalar>(m), vv, std::span<const Scalar>(rho),
                     std::span<const unsigned char>(is_fluid_),
                     [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase_[i], gamma_dot); }, options_.viscous.correction,
                     viscous_scratch_);
@@ -420,7 +439,7 @@ private:
                 if constexpr (fused_viscosity) {
                     if (viscous) {
                         const Scalar mu_sum = interphase_viscosity_sum(viscosity(i), viscosity(j), same_phase);
-                        const vec_type t = Viscous::pair_term(Scalar(1), mu_sum, inv_rho_[i], inv_rho_[j], rg_over_r2, vij);
+                        const vec_type t = Viscous::pair_term(Scalar(1), mu_sum, inv_rho_[i], inv_rho_[j], rg_over_r2, vec_type(vv[i] - vv[j]));
                         acc_i += m[j] * t;
                         acc_j -= m[i] * t;
                     }
@@ -444,7 +463,7 @@ private:
                 // Walls enter with their ghost velocity (no-slip) or not at all (free slip).
                 if (viscous && no_slip) {
                     const Scalar mu = viscosity(f);
-                    acc += Viscous::pair_term(m[w], mu + mu, inv_rho_[f], inv_rho_[w], rg_over_r2, vec_type(v[f] - walls_.ghost_velocity[w]));
+                    acc += Viscous::pair_term(m[w], mu + mu, inv_rho_[f], inv_rho_[w], rg_over_r2, vec_type(vv[f] - ghost[w]));
                 }
             }
             a[f] += acc;
@@ -452,7 +471,7 @@ private:
         });
         if constexpr (fused_viscosity) return;
         // Physical viscosity (walls give ghost velocities for no-slip).
-        for (std::size_t i = 0; i < n; ++i) viscous_velocity_[i] = is_fluid_[i] ? v[i] : walls_.ghost_velocity[i];
+        for (std::size_t i = 0; i < n; ++i) viscous_velocity_[i] = is_fluid_[i] ? vv[i] : ghost[i];
         const auto& rheology = options_.rheology;
         if (viscous) {
             const PhaseTable<Rheology> table{rheology, options_.sph.rho0};
@@ -502,7 +521,7 @@ private:
     std::vector<Scalar> phase_mu_;                                ///< per phase: viscosity (Newtonian laws)
     std::array<Scalar, 8> binomial_{};                            ///< C(1/gamma, n), n = 1..8 (hydrostatic densities)
     int integer_gamma_ = 0;                                       ///< gamma when it is a whole number, else 0
-    std::vector<vec_type> viscous_velocity_;
+    std::vector<vec_type> viscous_velocity_, lagged_velocity_, lagged_ghost_;
     std::vector<Scalar> inv_rho_, p_over_rho2_;  ///< per particle, for the pair loop: 1/rho, P/rho^2
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
