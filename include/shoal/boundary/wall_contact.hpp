@@ -68,17 +68,23 @@ struct WallCollision {
         contact.assign(v.size(), 0);
         Hood::parallel_for(v.size(), [&](std::size_t i) {
             if (!is_fluid[i]) return;
-            Scalar nearest_sq = std::numeric_limits<Scalar>::max(), weight = 0;
+            // First the nearest wall particle (distances only), then, for the few particles
+            // within the clearance, the kernel-weighted normal and wall velocity.
+            Scalar nearest_sq = std::numeric_limits<Scalar>::max();
+            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type&, Scalar r2) {
+                if (!is_fluid[w]) nearest_sq = std::min(nearest_sq, r2);
+            });
+            if (nearest_sq >= trigger_sq) return;
+            Scalar weight = 0;
             vec_type offset = vec_type::Zero(), wall_velocity = vec_type::Zero();
             hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
                 if (is_fluid[w]) return;
-                nearest_sq = std::min(nearest_sq, r2);
                 const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
                 weight += W;
                 offset += W * r_iw;
                 wall_velocity += W * v[w];
             });
-            if (nearest_sq >= trigger_sq || !(weight > Scalar(0))) return;
+            if (!(weight > Scalar(0))) return;
             const Scalar length = offset.norm();
             if (!(length > Scalar(0))) return;
             const vec_type n = offset / length;
