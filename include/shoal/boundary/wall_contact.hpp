@@ -55,12 +55,12 @@ struct WallCollision {
     }
 
     /// \brief Applies the constraint to the fluid velocities `v` at the neighbour lists' current
-    /// positions; `contact[i]` is set to 1 where particle i's velocity changed, 0 elsewhere.
-    /// Each particle changes only its own velocity and reads only wall velocities, so the result
-    /// does not depend on the thread count.
+    /// positions and returns how many particles' velocities it changed (`contact`: scratch, 1
+    /// where particle i's changed). Each particle changes only its own velocity and reads only
+    /// wall velocities, so the result does not depend on the thread count.
     template <class Hood, class Scalar, int Dim>
-    void apply(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
-               std::vector<unsigned char>& contact) const {
+    std::size_t apply(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
+                      std::vector<unsigned char>& contact) const {
         using vec_type = Vec<Scalar, Dim>;
         const Scalar trigger = static_cast<Scalar>(clearance) * dx;
         const Scalar trigger_sq = trigger * trigger;
@@ -84,15 +84,15 @@ struct WallCollision {
                 offset += W * r_iw;
                 wall_velocity += W * v[w];
             });
-            if (!(weight > Scalar(0))) return;
             const Scalar length = offset.norm();
-            if (!(length > Scalar(0))) return;
+            if (!(weight > Scalar(0) && length > Scalar(0))) return;
             const vec_type n = offset / length;
             const Scalar approach = (v[i] - wall_velocity / weight).dot(n);
             if (approach >= Scalar(0)) return;
             v[i] -= (Scalar(1) + e) * approach * n;
             contact[i] = 1;
         });
+        return static_cast<std::size_t>(std::count(contact.begin(), contact.end(), 1));
     }
 };
 

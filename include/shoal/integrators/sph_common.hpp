@@ -202,6 +202,13 @@ struct WallState {
 
 namespace detail {
 
+/// No-slip ghost velocity of a wall particle moving at u_w: 2 u_w - vsum / wsum, the fluid's
+/// Shepard mean vsum / wsum (Adami et al. 2012); u_w where no fluid is near (wsum = 0).
+template <class Scalar, int Dim>
+Vec<Scalar, Dim> no_slip_ghost(const Vec<Scalar, Dim>& u_w, const Vec<Scalar, Dim>& vsum, Scalar wsum) {
+    return wsum > Scalar(0) ? Vec<Scalar, Dim>(Scalar(2) * u_w - vsum / wsum) : u_w;
+}
+
 template <class P>
 bool is_fluid(const P& particles, std::size_t i) {
     return particles[field::kind][i] == ParticleKind::fluid;
@@ -258,12 +265,11 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
             hsum += rho_fluid[f] * W * rwf;
         });
         walls.weight_sum[w] = wsum;
+        walls.ghost_velocity[w] = detail::no_slip_ghost(Vec<Scalar, Dim>(v[w]), vsum, wsum);
         if (wsum > Scalar(0)) {
-            walls.ghost_velocity[w] = Scalar(2) * v[w] - vsum / wsum;
             walls.hydrostatic[w] = (params.gravity - walls.acceleration[w]).dot(hsum) / wsum;
             walls.fluid_pressure[w] = psum / wsum;
         } else {
-            walls.ghost_velocity[w] = v[w];
             walls.hydrostatic[w] = Scalar(0);
             walls.fluid_pressure[w] = Scalar(0);
         }
@@ -286,7 +292,7 @@ void wall_ghost_velocities(const Hood& hood, std::span<const unsigned char> is_f
             wsum += W;
             vsum += W * v[f];
         });
-        ghost[w] = wsum > Scalar(0) ? Vec<Scalar, Dim>(Scalar(2) * v[w] - vsum / wsum) : v[w];
+        ghost[w] = detail::no_slip_ghost(v[w], vsum, wsum);
     });
 }
 
