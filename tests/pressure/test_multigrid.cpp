@@ -120,7 +120,8 @@ TEST_CASE("PatternReusingLU: a matrix with the previous pattern solves as a fres
         A.coeffs() *= 1.0 + 0.1 * k;
         A.coeffRef(0, 0) += 0.5 + k;  // (an entry already in the pattern)
         REQUIRE(reusing.compute(A));
-        Eigen::SparseLU<Sparse> fresh;
+        shoal::PatternReusingLU<double>::lu_type fresh;
+        shoal::PatternReusingLU<double>::configure(fresh);
         fresh.compute(A);
         REQUIRE(fresh.info() == Eigen::Success);
         const Vector x = reusing.solve(b), y = fresh.solve(b);

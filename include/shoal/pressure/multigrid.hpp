@@ -25,12 +25,13 @@
 /// at most the coarsest level's size (`AggregationAMG::coarse_size`, 400) is preconditioned by
 /// its own sparse LU instead (one BiCGSTAB iteration; the small two-phase tank of the stability
 /// tests, about 200 unknowns: 10^4 ISPH steps in 64 s instead of 106 s).
-/// Limitation: where the fluid is a thin layer or a splash nearly every row is a two-ring row,
-/// the block is the whole matrix and this is a sparse LU of it, about as costly as IncompleteLUT
-/// (dam break after the wall impact; docs/benchmarks.md, "Time to solution").
+/// Where the fluid is a thin layer or a splash nearly every row is a two-ring row, the block is
+/// the whole matrix and this is a sparse LU of it (dam break after the wall impact;
+/// docs/benchmarks.md, "Time to solution"); the multigrid set-up is then skipped.
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
@@ -219,13 +220,53 @@ private:
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
+/// \brief Fill-reducing column ordering for Eigen's SparseLU: approximate minimum degree on the
+/// pattern of A + A^T (Amestoy, Davis & Duff 1996, SIAM J. Matrix Anal. Appl. 17:886-905), in
+/// the convention SparseLU reads.
+///
+/// Eigen's `AMDOrdering` returns the inverse permutation (new index -> old, the convention of
+/// its Cholesky solvers, which invert it before use), while SparseLU reads its column
+/// permutation as old -> new; handed to SparseLU directly, AMD's ordering is scrambled (a
+/// dam-break PPE block of 5,693 unknowns: 24 M non-zeros in L + U and 34 s to factorise,
+/// against 1.2 M and 0.25 s with COLAMD). Inverted, it is the cheapest good ordering Eigen has
+/// for these nearly symmetric patterns. Measured, one thread (docs/benchmarks.md, session 16):
+/// the splash-phase block above, COLAMD 0.18 s ordering + 0.25 s factorisation against AMD
+/// 0.03 s + 0.13 s (with `PatternReusingLU`'s pivoting); a 20,000-unknown two-ring lattice
+/// 2.9 s + 7.3 s against 0.1 s + 2.2 s.
+template <class StorageIndex>
+struct SymmetricAMDOrdering {
+    using PermutationType = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, StorageIndex>;
+    template <class MatrixType>
+    void operator()(const MatrixType& A, PermutationType& permutation) const {
+        PermutationType new_to_old;
+        Eigen::AMDOrdering<StorageIndex>()(A, new_to_old);  // symmetrises the pattern itself
+        permutation = new_to_old.inverse();
+    }
+};
+
 /// \brief Eigen's SparseLU that skips the symbolic analysis (column ordering, elimination tree)
 /// when a matrix has the sparsity pattern of the previous one, as the PPE of a still tank has
 /// from step to step: the numerical factorisation is then the same as a full `compute`.
+///
+/// Ordering and pivoting: `SymmetricAMDOrdering`, with SparseLU's symmetric mode (the
+/// diagonal is the preferred pivot while it is at least `pivot_threshold` times the largest
+/// entry of its column, otherwise partial pivoting; Eigen's default, 1, is plain partial
+/// pivoting). The PPE rows are diagonally dominant except near the free surface, where the
+/// diagonal is down to 0.07 of the row's off-diagonal sum: the threshold keeps the ordering's
+/// pivots there and falls back to pivoting only where a diagonal is really small.
 template <class S>
 class PatternReusingLU {
 public:
     using matrix_type = Eigen::SparseMatrix<S>;
+    using lu_type = Eigen::SparseLU<matrix_type, SymmetricAMDOrdering<int>>;
+    static constexpr double pivot_threshold = 0.1;
+
+    PatternReusingLU() { configure(lu_); }
+    /// Sets `lu` up as this class factorises (a fresh solver to compare with, in tests).
+    static void configure(lu_type& lu) {
+        lu.isSymmetric(true);
+        lu.setPivotThreshold(static_cast<S>(pivot_threshold));
+    }
 
     /// Factorises A; true when it succeeded and is usable (see `factorised`).
     bool compute(const matrix_type& A) {
@@ -259,7 +300,7 @@ public:
     std::size_t analyses() const { return analyses_; }
 
 private:
-    Eigen::SparseLU<matrix_type> lu_;
+    lu_type lu_;
     std::size_t analyses_ = 0;
     std::vector<typename matrix_type::StorageIndex> outer_, inner_;
 };
@@ -273,19 +314,35 @@ public:
 
     SurfaceBlockAMG& compute(const matrix_type& A) {
         const auto n = static_cast<int>(A.rows());
-        // A system no larger than the multigrid's coarsest level (a small tank): its sparse LU
-        // is the preconditioner, exact, and cheaper than the dense LU that multigrid would take
-        // of the whole surrogate plus the block's sparse LU.
-        direct_ = n <= amg_.coarse_size;
+        // The block: the non-Z rows (a positive off-diagonal) and every unknown their rows reach.
+        std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
+        for (int i = 0; i < n; ++i) {
+            bool diagonal = false, positive = false;
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
+                diagonal = diagonal || it.col() == i;
+                positive = positive || (it.col() != i && it.value() > S(0));
+            }
+            in_block[static_cast<std::size_t>(i)] = diagonal && positive;
+        }
+        std::vector<unsigned char> member = in_block;
+        for (int i = 0; i < n; ++i)
+            if (in_block[static_cast<std::size_t>(i)])
+                for (typename matrix_type::InnerIterator it(A, i); it; ++it) member[static_cast<std::size_t>(it.col())] = 1;
+        // A system no larger than the multigrid's coarsest level (a small tank), or one whose
+        // block is every unknown (a splash, a thin layer): its sparse LU is the preconditioner,
+        // exact, and cheaper than the dense LU that multigrid would take of the whole surrogate
+        // plus the block's sparse LU, or than a multigrid hierarchy the block solve overrides.
+        direct_ = n <= amg_.coarse_size || std::all_of(member.begin(), member.end(), [](unsigned char m) { return m != 0; });
         if (direct_) {
             block_.clear();
             info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
         A_ = A;
+        // The surrogate M: each block row's positive off-diagonals lumped onto its diagonal.
         matrix_type M = A;
-        std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
         for (int i = 0; i < n; ++i) {
+            if (!in_block[static_cast<std::size_t>(i)]) continue;
             S lumped = 0;
             S* diagonal = nullptr;
             for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
@@ -296,17 +353,9 @@ public:
                     it.valueRef() = S(0);
                 }
             }
-            if (lumped > S(0) && diagonal) {
-                *diagonal += lumped;
-                in_block[static_cast<std::size_t>(i)] = 1;
-            }
+            *diagonal += lumped;
         }
         M.prune(S(0));
-        // The block: the non-Z rows and every unknown their rows reach.
-        std::vector<unsigned char> member = in_block;
-        for (int i = 0; i < n; ++i)
-            if (in_block[static_cast<std::size_t>(i)])
-                for (typename matrix_type::InnerIterator it(A, i); it; ++it) member[static_cast<std::size_t>(it.col())] = 1;
         block_.clear();
         std::vector<int> position(static_cast<std::size_t>(n), -1);
         for (int i = 0; i < n; ++i)
