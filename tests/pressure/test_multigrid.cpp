@@ -107,6 +107,53 @@ TEST_CASE("SurfaceBlockAMG: a system within the coarse size is preconditioned by
     }
 }
 
+// A block that covers every unknown (a splash: nearly every row a two-ring row) needs no
+// multigrid under it: the preconditioner is the matrix's own sparse LU and BiCGSTAB converges in
+// one iteration, as for a system within the coarse size.
+TEST_CASE("SurfaceBlockAMG: a system whose block is every unknown is preconditioned by its exact sparse LU", "[pressure][amg]") {
+    const Matrix A = poisson(30, 30);  // 900 unknowns (above the coarse size), every row wide
+    shoal::SurfaceBlockAMG<double> preconditioner;
+    preconditioner.compute(A);
+    REQUIRE(preconditioner.info() == Eigen::Success);
+    const auto report = solve<shoal::SurfaceBlockAMG>(A);
+    std::printf("Poisson 30 x 30, every row wide: block %zu (0: the whole matrix's LU), %d iterations (tol 1), residual %.2e (tol 1e-10)\n",
+                preconditioner.block_size(), report.iterations, report.residual);
+    CHECK(preconditioner.block_size() == 0u);
+    CHECK(report.converged);
+    CHECK(report.iterations == 1);
+    CHECK(report.residual <= 1e-10);
+}
+
+// The LU's column ordering: AMD on A + A^T in SparseLU's convention. On a 2D Poisson matrix
+// numbered at random (a PPE's unknowns follow the particles, not the grid) its factors are no
+// larger than COLAMD's, and Eigen's AMDOrdering handed to SparseLU uninverted is far worse
+// (the reason for the inversion).
+TEST_CASE("SymmetricAMDOrdering: sparser LU factors than COLAMD and than the uninverted AMD", "[pressure][amg]") {
+    using Sparse = Eigen::SparseMatrix<double>;
+    const Matrix grid = poisson(40, 4);
+    const int n = static_cast<int>(grid.rows());  // 1600
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> shuffle(n);
+    for (int i = 0; i < n; ++i) shuffle.indices()[i] = static_cast<int>((static_cast<long>(i) * 7919) % n);  // 7919 is prime to 1600
+    const Sparse A = Sparse(shuffle * Sparse(grid)) * shuffle.transpose();
+    const Vector b = Vector::LinSpaced(n, 1.0, 2.0);
+    auto factor_size = [&](auto& lu) {
+        lu.compute(A);
+        REQUIRE(lu.info() == Eigen::Success);
+        const Vector x = lu.solve(b);
+        CHECK((b - A * x).norm() / b.norm() < 1e-12);
+        return static_cast<long>(lu.nnzL() + lu.nnzU());
+    };
+    shoal::PatternReusingLU<double>::lu_type amd;
+    shoal::PatternReusingLU<double>::configure(amd);
+    Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> colamd;
+    Eigen::SparseLU<Sparse, Eigen::AMDOrdering<int>> uninverted;
+    const long with_amd = factor_size(amd), with_colamd = factor_size(colamd), with_uninverted = factor_size(uninverted);
+    std::printf("LU of a shuffled 40 x 40 Poisson matrix, non-zeros in L + U: SymmetricAMDOrdering %ld, COLAMD %ld, AMDOrdering uninverted %ld\n",
+                with_amd, with_colamd, with_uninverted);
+    CHECK(with_amd <= with_colamd);
+    CHECK(2 * with_amd < with_uninverted);
+}
+
 // The pattern-reusing LU (a still tank's PPE keeps its pattern from step to step): new values
 // on the same pattern factorise without a new analysis and solve exactly as a fresh SparseLU
 // does (bit for bit: the analysis depends on the pattern alone); a new pattern is analysed anew.
