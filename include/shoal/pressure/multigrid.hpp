@@ -30,8 +30,8 @@
 /// docs/benchmarks.md, "Time to solution"); the multigrid set-up is then skipped.
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCore>
 #include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
