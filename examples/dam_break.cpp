@@ -48,14 +48,19 @@ int simulate(const Options& opt) {
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.scheme; }) so.scheme = opt.wcsph_scheme == "verlet" ? Solver::Scheme::verlet : Solver::Scheme::symplectic;
     typename Solver::state_type state;
-    auto solver = shoal::make_dam_break<Solver>(state, so, opt.geometry);  // closed: a particle thrown out of the tank stops the run with exit code 3
+    // Open top: fluid thrown out over a wall is removed (summary: removed=N); with --closed-top a
+    // particle that gets out of the tank stops the run with exit code 3.
+    auto solver = shoal::make_dam_break<Solver>(state, so, opt.geometry);
     std::optional<double> t_restart;
     if (!opt.restart.empty()) {
         const std::size_t built = state.particles.size();
         t_restart = shoal::restart_from(opt.restart, state, shoal::checkpoint_signature<Solver>());
-        if (state.particles.size() != built)
+        // An open tank's checkpoint lacks the particles removed before it was written.
+        const bool outflow = solver.domain().any_outflow();
+        if (outflow ? state.particles.size() > built : state.particles.size() != built)
             shoal::throw_invalid("option --restart", static_cast<double>(state.particles.size()),
-                                 "a checkpoint of this tank (" + std::to_string(built) + " particles): give the options of the run that wrote it");
+                                 std::string(outflow ? "at most" : "exactly") + " the particle count of this tank (" +
+                                     std::to_string(built) + "): give the options of the run that wrote the checkpoint");
         if (!(opt.t_end > *t_restart))
             shoal::throw_invalid("option --t-end", opt.t_end, "> the checkpoint's time " + shoal::detail::to_text(*t_restart) + " s");
     }

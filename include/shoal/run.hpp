@@ -12,11 +12,13 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <type_traits>
 #include <variant>
 
+#include "shoal/boundary/outflow.hpp"
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
@@ -72,15 +74,17 @@ inline RunOptions run_options_in(const std::filesystem::path& out, double t_end,
 
 /// \brief What a run did; `line()` is the summary every driver prints on stderr.
 struct RunSummary {
-    std::size_t particles = 0, steps = 0;
+    std::size_t particles = 0;       ///< at the start of the run
+    std::size_t steps = 0;
+    double particle_steps = 0;       ///< the particle count summed over the steps taken
     double sim_time = 0, wall_s = 0;
     double ppe_iterations = 0;  ///< total over the run (ISPH)
     double ppe_seconds = 0;     ///< wall time in the pressure step (assembly + solve), total (ISPH)
     bool has_ppe = false;
+    bool has_outflow = false;   ///< the domain has outflow axes
+    std::size_t removed = 0;    ///< fluid particles removed at outflow bounds (boundary/outflow.hpp)
 
-    [[nodiscard]] double particle_steps_per_s() const {
-        return wall_s > 0 ? static_cast<double>(particles) * static_cast<double>(steps) / wall_s : 0.0;
-    }
+    [[nodiscard]] double particle_steps_per_s() const { return wall_s > 0 ? particle_steps / wall_s : 0.0; }
     [[nodiscard]] std::string line() const {
         std::ostringstream os;
         os << "summary: particles=" << particles << " steps=" << steps << " sim_time=" << sim_time << " wall_s=" << wall_s
@@ -88,6 +92,7 @@ struct RunSummary {
         if (has_ppe)
             os << " ppe_iterations_mean=" << (steps ? ppe_iterations / static_cast<double>(steps) : 0.0)
                << " ppe_share=" << (wall_s > 0 ? ppe_seconds / wall_s : 0.0);
+        if (has_outflow) os << " removed=" << removed;
         return os.str();
     }
 };
@@ -147,6 +152,25 @@ void check_density(const Solver& solver, const P& p, double bound, std::size_t s
                                     " > max_density_error = " + to_text(bound) + " (a sign of a blow-up: lower dt)");
     }
 }
+
+/// After a step: removes the fluid particles beyond the domain's outflow bounds
+/// (boundary/outflow.hpp), tells the solver, counts them in `summary` and reports the first
+/// `reported_removals` on stderr.
+template <class Solver, class State>
+void apply_outflow(Solver& solver, State& state, RunSummary& summary) {
+    constexpr std::size_t reported_removals = 10;
+    using P = decltype(state.particles);
+    const auto removal = remove_outflow(state.particles, solver.domain());
+    if (removal.empty()) return;
+    solver.particles_removed(removal.new_index);
+    for (std::size_t k = 0; k < removal.removed.size(); ++k) {
+        if (++summary.removed <= reported_removals)
+            std::fprintf(stderr, "outflow: fluid particle %zu left the domain at %s in step %zu (t = %s s) and is removed%s\n",
+                         removal.removed[k], Domain<P::dim, typename P::scalar_type>::format(removal.where[k]).c_str(),
+                         state.step, to_text(state.time).c_str(),
+                         summary.removed == reported_removals ? "; further removals are only counted (summary: removed=N)" : "");
+    }
+}
 }  // namespace detail
 
 /// \brief While alive, SIGINT and SIGTERM ask `run` to stop after the current step: it writes a
@@ -169,6 +193,8 @@ private:
 
 /// \brief Advances `state` to `options.t_end`. `on_output(state)` is called for the initial
 /// state, at every multiple of `output_every` (the step is shortened to land on it) and at the end.
+/// On a domain with outflow axes, the fluid particles a step carries beyond their bounds are
+/// removed after it (boundary/outflow.hpp), before outputs and checkpoints see the state.
 template <class Solver, class OnOutput>
 RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOptions& options, OnOutput&& on_output) {
     options.validate();
@@ -177,6 +203,11 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
     auto last_progress = start;
     RunSummary summary;
     summary.particles = state.particles.size();
+    constexpr bool supports_outflow = requires(std::span<const std::ptrdiff_t> map) {
+        solver.domain();
+        solver.particles_removed(map);
+    };
+    if constexpr (supports_outflow) summary.has_outflow = solver.domain().any_outflow();
     const double t0 = state.time;
     const double eps = 1e-12 * std::max(1.0, options.t_end);
     double next_output = options.output_every > 0 ? detail::next_multiple(t0, options.output_every) : options.t_end;
@@ -199,6 +230,9 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
             }
             detail::check_finite(state.particles, state.step, state.time);
             detail::check_density(solver, state.particles, options.max_density_error, state.step, state.time);
+            summary.particle_steps += static_cast<double>(state.particles.size());
+            if constexpr (supports_outflow)
+                if (summary.has_outflow) detail::apply_outflow(solver, state, summary);
         } catch (const numerical_failure& e) {
             if (!last_good) throw;
             write_checkpoint(options.failure_file, *last_good, signature);

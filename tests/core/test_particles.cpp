@@ -68,3 +68,28 @@ TEST_CASE("permute rejects what is not a permutation", "[core][errors]") {
     CHECK_THROWS_AS(p.permute(std::vector<std::size_t>{0, 1, 1}), shoal::invalid_argument);
     CHECK_THROWS_WITH(p.permute(std::vector<std::size_t>{0, 1, 7}), Catch::Matchers::Contains("order[2]"));
 }
+
+TEST_CASE("keep drops the unlisted particles from every field and keeps the order of the rest", "[core]") {
+    using P = shoal::ParticlesFor<2, double, NonNewtonianPolicy::fields>;
+    P p(5);
+    for (std::size_t i = 0; i < 5; ++i) {
+        p[shoal::field::position][i] = shoal::Vec<double, 2>(static_cast<double>(i), 0);
+        p[viscosity][i] = static_cast<double>(10 * i);
+        p[shoal::field::kind][i] = i == 3 ? shoal::ParticleKind::wall : shoal::ParticleKind::fluid;
+    }
+    const std::vector<std::size_t> kept = {0, 2, 3};
+    p.keep(kept);
+    REQUIRE(p.size() == 3);
+    CHECK(p[viscosity].size() == 3);
+    CHECK(p[strain_rate].size() == 3);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+        CHECK(p[shoal::field::position][k][0] == static_cast<double>(kept[k]));
+        CHECK(p[viscosity][k] == static_cast<double>(10 * kept[k]));
+    }
+    CHECK(p[shoal::field::kind][2] == shoal::ParticleKind::wall);
+    CHECK_THROWS_WITH(p.keep(std::vector<std::size_t>{1, 1}), Catch::Matchers::Contains("kept[1]"));
+    CHECK_THROWS_WITH(p.keep(std::vector<std::size_t>{0, 3}), Catch::Matchers::Contains("kept[1]") && Catch::Matchers::Contains("below the particle count 3"));
+    CHECK(p.size() == 3);  // a refused call changes nothing
+    p.keep(std::vector<std::size_t>{});
+    CHECK(p.empty());
+}

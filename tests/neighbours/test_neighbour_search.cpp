@@ -91,6 +91,7 @@ std::vector<std::pair<std::string, shoal::Domain<D, S>>> domains() {
     mixed.boundary[0] = Boundary::periodic;
     if constexpr (D > 1) mixed.boundary[1] = Boundary::closed;
     out.emplace_back("mixed", mixed);
+    out.emplace_back("outflow", Dom{lo, hi, Dom::all(Boundary::outflow)});
     return out;
 }
 
@@ -157,6 +158,46 @@ TEST_CASE("cell list matches all-pairs in 1D", "[neighbours]") { compare_with_or
 TEST_CASE("cell list matches all-pairs in 2D", "[neighbours]") { compare_with_oracle<2, double>(); }
 TEST_CASE("cell list matches all-pairs in 3D", "[neighbours]") { compare_with_oracle<3, double>(); }
 TEST_CASE("cell list matches all-pairs in 2D, float", "[neighbours]") { compare_with_oracle<2, float>(); }
+
+// Between a step's move and the removal of the fluid that left (boundary/outflow.hpp), a search
+// on an outflow domain holds particles beyond its bounds: the cell list bins them in the outermost
+// cells and must still find every pair.
+TEST_CASE("cell list matches all-pairs with particles beyond outflow bounds", "[neighbours]") {
+    using V = shoal::Vec<double, 2>;
+    using Dom = shoal::Domain<2, double>;
+    const Dom domain{V(0, 0), V(box, box), Dom::all(shoal::Boundary::outflow)};
+    Points<2, double> x = point_sets<2, double>().front().second;  // random, inside
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> along(-0.5, box + 0.5), out(0.0, 2.5);
+    for (int k = 0; k < 60; ++k) {
+        const double d = out(rng);  // 0 to 2.5 beyond a bound: within and beyond the radii below
+        switch (k % 4) {
+            case 0: x.push_back(V(box + d, along(rng))); break;
+            case 1: x.push_back(V(-d, along(rng))); break;
+            case 2: x.push_back(V(along(rng), box + d)); break;
+            default: x.push_back(V(along(rng), -d)); break;
+        }
+    }
+    x.push_back(V(100 * box, -50 * box));  // far away: alone
+    for (const double radius : {0.5, 1.0, 2.0}) {
+        INFO("radius " << radius);
+        shoal::AllPairs<2, double> oracle(domain);
+        shoal::CellList<2, double> cells(domain);
+        oracle.build(x, radius);
+        cells.build(x, radius);
+        const auto expected = neighbour_lists<2, double>(oracle);
+        const auto found = neighbour_lists<2, double>(cells);
+        REQUIRE(found.size() == expected.size());
+        std::size_t beyond_with_neighbours = 0;
+        for (std::size_t i = 0; i < found.size(); ++i) {
+            INFO("particle " << i);
+            REQUIRE(found[i] == expected[i]);
+            beyond_with_neighbours += domain.beyond_outflow(x[i]) && !found[i].empty();
+        }
+        CHECK(beyond_with_neighbours > 10);  // the check reaches across the bounds
+        CHECK(pair_list<2, double>(cells) == pair_list<2, double>(oracle));
+    }
+}
 TEST_CASE("cell list matches all-pairs in 3D, float", "[neighbours]") { compare_with_oracle<3, float>(); }
 
 TEST_CASE("update after motion and reordering along the space-filling curve keep the neighbour sets", "[neighbours]") {

@@ -30,7 +30,7 @@ using Point = shoal::FrontPoint;
 struct DamBreakRun {
     std::vector<Point> front;  // simulated (T, Z)
     bool front_monotone = true;
-    std::size_t fluid_lost = 0;
+    std::size_t fluid_lost = 0;  // at the end outside the wall faces, or removed by the outflow bound
     double max_error = 0;     // max |Z_sim - Z_exp| / Z_exp over T <= 3, Martin & Moyce
     double max_error_ko = 0;  // the same against Koshizuka & Oka's experiment
     double max_error_mps = 0; // the same against Koshizuka & Oka's MPS simulation (numerical, incompressible)
@@ -67,6 +67,7 @@ DamBreakRun dam_break(typename Solver::Options o, const char* label) {
             (x[0] < 0 || x[0] > geometry.tank_length || x[1] < 0))
             ++r.fluid_lost;
     }
+    r.fluid_lost += summary.removed;  // thrown over a wall of the open tank (scenes/dam_break.hpp)
     std::printf("%s, a/dx = 20: %s\n", label, summary.line().c_str());
     r.max_error = front_error(r.front, "dambreak_martin_moyce_1952_front.csv", label);
     r.max_error_ko = front_error(r.front, "dambreak_koshizuka_oka_1996_front_exp.csv", label);
@@ -146,7 +147,7 @@ TEST_CASE("ISPH dam break: the front advances across the tank", "[validation][is
 // where the thin surge slides along the floor. WCSPH loses none.
 TEST_CASE("ISPH dam break: no fluid particle crosses a wall face", "[validation][isph][dam-break][walls][shared-run][run-isph-dam-break]") {
     const auto& r = isph_dam_break();
-    std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3\n", r.fluid_lost);
+    std::printf("ISPH dam break: %zu fluid particles outside the tank's wall faces at T = 3 or removed before\n", r.fluid_lost);
     CHECK(r.fluid_lost == 0);
 }
 

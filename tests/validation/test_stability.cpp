@@ -32,7 +32,7 @@ struct Trial {
     Outcome outcome = Outcome::finished;
     std::string message;
     std::size_t steps = 0;
-    bool clean = true;  // finished runs: every position finite, every fluid particle inside the tank
+    bool clean = true;  // finished runs: every position finite, every fluid particle inside the tank, none removed
     double front = 0;   // front / a at the end
 };
 
@@ -49,7 +49,11 @@ template <class Solver>
 Trial dam_break(const shoal::TimeStepControl& control, double t_end, double h_over_dx = 1.3) {
     const auto o = dam_break_options<Solver>(h_over_dx);
     typename Solver::state_type state;
-    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);  // closed: a particle thrown out of the tank stops the run
+    // Open: a particle thrown over a wall is removed (and makes the run unclean, below).
+    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);
+    std::size_t fluid_at_start = 0;
+    for (std::size_t i = 0; i < state.particles.size(); ++i)
+        fluid_at_start += state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid;
     shoal::RunOptions ro;
     ro.t_end = t_end;
     ro.progress_every_s = 0;
@@ -66,14 +70,17 @@ Trial dam_break(const shoal::TimeStepControl& control, double t_end, double h_ov
     }
     t.steps = state.step;
     const auto& p = state.particles;
+    std::size_t fluid_at_end = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const auto x = p[shoal::field::position][i];
         if (!x.allFinite()) t.clean = false;
         if (p[shoal::field::kind][i] == shoal::ParticleKind::fluid) {
+            ++fluid_at_end;
             if (x[0] < -0.5 * o.sph.dx || x[0] > geometry.tank_length + 0.5 * o.sph.dx || x[1] < -0.5 * o.sph.dx) t.clean = false;
             t.front = std::max(t.front, static_cast<double>(x[0]) / a);
         }
     }
+    if (fluid_at_end != fluid_at_start) t.clean = false;  // removed at the outflow bound
     return t;
 }
 

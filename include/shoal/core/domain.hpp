@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief The computational domain: per axis open, closed (bounded) or periodic.
+/// \brief The computational domain: per axis open, closed (bounded), outflow (bounded, leaving
+/// fluid is removed) or periodic.
 
 #include <array>
 #include <cmath>
@@ -18,7 +19,14 @@ enum class Boundary : unsigned char {
     open,      ///< unbounded: neighbour grids grow to fit the particles
     closed,    ///< bounded by [lo, hi]: a particle outside is an error (`out_of_domain`)
     periodic,  ///< periodic with period hi - lo: positions live in [lo, hi)
+    /// bounded by [lo, hi]; a fluid particle that a step carries outside is removed from the
+    /// simulation and counted (`shoal::run`, boundary/outflow.hpp). A scene must start inside.
+    outflow,
 };
+
+/// \brief Whether `Domain::check_positions` accepts positions beyond outflow bounds (a
+/// neighbour search between the move and the removal does) or refuses them (a scene's start).
+enum class OutflowPositions : unsigned char { refuse, accept };
 
 /// \brief Axis-aligned domain; `lo`/`hi` matter only on closed and periodic axes.
 ///
@@ -42,7 +50,19 @@ struct Domain {
             if (is_periodic(k)) return true;
         return false;
     }
+    [[nodiscard]] bool any_outflow() const {
+        for (int k = 0; k < Dim; ++k)
+            if (boundary[k] == Boundary::outflow) return true;
+        return false;
+    }
     [[nodiscard]] Scalar length(int axis) const { return hi[axis] - lo[axis]; }
+
+    /// \brief Whether `x` lies beyond the [lo, hi] bounds of an outflow axis.
+    [[nodiscard]] bool beyond_outflow(const Vec<Scalar, Dim>& x) const {
+        for (int k = 0; k < Dim; ++k)
+            if (boundary[k] == Boundary::outflow && (x[k] < lo[k] || x[k] > hi[k])) return true;
+        return false;
+    }
 
     /// \brief Throws `invalid_argument` unless every closed/periodic axis has finite lo < hi.
     void validate() const {
@@ -76,21 +96,24 @@ struct Domain {
         return x;
     }
 
-    /// \brief Throws unless every position is finite and inside the closed/periodic bounds.
+    /// \brief Throws unless every position is finite and inside the closed/periodic bounds (and
+    /// the outflow bounds, unless `outflow` accepts positions beyond them).
     /// The message names the particle index and its position.
-    void check_positions(std::span<const Vec<Scalar, Dim>> x) const {
+    void check_positions(std::span<const Vec<Scalar, Dim>> x, OutflowPositions outflow = OutflowPositions::refuse) const {
+        const bool bound_outflow = outflow == OutflowPositions::refuse;
         for (std::size_t i = 0; i < x.size(); ++i) {
             if (!x[i].allFinite())
                 throw invalid_argument("shoal: particle " + std::to_string(i) + " has a non-finite position " +
                                        format(x[i]) + "; valid range: finite coordinates");
             for (int k = 0; k < Dim; ++k) {
-                const bool outside = (boundary[k] == Boundary::closed && (x[i][k] < lo[k] || x[i][k] > hi[k])) ||
+                const bool bounded = boundary[k] == Boundary::closed || (bound_outflow && boundary[k] == Boundary::outflow);
+                const bool outside = (bounded && (x[i][k] < lo[k] || x[i][k] > hi[k])) ||
                                      (boundary[k] == Boundary::periodic && (x[i][k] < lo[k] || x[i][k] >= hi[k]));
                 if (outside)
                     throw out_of_domain("shoal: particle " + std::to_string(i) + " at " + format(x[i]) +
                                         " is outside the domain along axis " + std::to_string(k) + "; valid range: [" +
                                         detail::to_text(lo[k]) + ", " +
-                                        detail::to_text(hi[k]) + (boundary[k] == Boundary::closed ? "]" : ")"));
+                                        detail::to_text(hi[k]) + (boundary[k] == Boundary::periodic ? ")" : "]"));
             }
         }
     }

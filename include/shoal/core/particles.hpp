@@ -88,7 +88,25 @@ public:
         std::apply([&](auto&... a) { (permute_one(a, order), ...); }, arrays_);
     }
 
+    /// \brief Keeps only the particles `kept` lists, in that order: afterwards particle `k` holds
+    /// what particle `kept[k]` held and size() is kept.size(). `kept` must be strictly ascending
+    /// (so the survivors keep their relative order); spans obtained before are invalidated.
+    void keep(std::span<const std::size_t> kept) {
+        for (std::size_t k = 0; k < kept.size(); ++k)
+            if (kept[k] >= size_ || (k > 0 && kept[k] <= kept[k - 1]))
+                throw_invalid("kept[" + std::to_string(k) + "]", kept[k],
+                              "strictly ascending indices below the particle count " + std::to_string(size_));
+        std::apply([&](auto&... a) { (keep_one(a, kept), ...); }, arrays_);
+        size_ = kept.size();
+    }
+
 private:
+    template <class T>
+    static void keep_one(std::vector<T>& a, std::span<const std::size_t> kept) {
+        for (std::size_t k = 0; k < kept.size(); ++k) a[k] = a[kept[k]];  // kept[k] >= k: a forward copy is safe
+        a.resize(kept.size());
+    }
+
     template <class T>
     static T zero_of(const std::vector<T>&) {
         if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>)

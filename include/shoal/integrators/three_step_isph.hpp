@@ -37,6 +37,7 @@
 
 #include "shoal/boundary/free_surface.hpp"
 #include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/boundary/outflow.hpp"
 #include "shoal/boundary/wall_contact.hpp"
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
@@ -147,6 +148,13 @@ public:
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
     /// \brief Fluid particles whose velocity the wall-contact policy changed in the last step.
     [[nodiscard]] std::size_t last_wall_contacts() const { return last_wall_contacts_; }
+    /// \brief Told that particles were removed (an outflow bound, boundary/outflow.hpp; `new_index`
+    /// maps old to new indices, -1 removed): renumbers the moving boundaries, and the next step
+    /// initialises again (scratch sizes, neighbour grid; the density carried is kept).
+    void particles_removed(std::span<const std::ptrdiff_t> new_index) {
+        renumber(moving_, new_index);
+        initialised_ = false;
+    }
 
     /// \brief Stability limits: CFL (C h/|V|max), viscous (0.125 h^2 rho0/mu_max), body force (0.25 sqrt(h/|g|)).
     [[nodiscard]] TimeStepLimits limits(const state_type& state) const {

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "shoal/boundary/moving_boundary.hpp"
+#include "shoal/boundary/outflow.hpp"
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
@@ -115,6 +116,14 @@ public:
     }
 
     [[nodiscard]] const Options& options() const { return options_; }
+    [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
+    /// \brief Told that particles were removed (an outflow bound, boundary/outflow.hpp; `new_index`
+    /// maps old to new indices, -1 removed): renumbers the moving boundaries, and the next step
+    /// initialises again (per-particle flags, neighbour grid; densities are kept).
+    void particles_removed(std::span<const std::ptrdiff_t> new_index) {
+        renumber(moving_, new_index);
+        initialised_ = false;
+    }
 
     /// \brief Tait pressure of density rho in phase `phase` (walls: phase 0).
     [[nodiscard]] Scalar pressure_of(Scalar rho, std::uint8_t phase = 0) const {

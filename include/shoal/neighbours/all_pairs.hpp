@@ -33,7 +33,7 @@ public:
 
     /// \brief Re-reads positions, keeping the radius.
     void update(std::span<const vec_type> x) {
-        domain_.check_positions(x);
+        domain_.check_positions(x, OutflowPositions::accept);
         x_.assign(x.begin(), x.end());
     }
 

@@ -11,7 +11,9 @@
 ///
 /// Bounds: on open axes the grid grows to the particles' bounding box; on closed and periodic
 /// axes a particle outside [lo, hi] (resp. [lo, hi)) is refused with `out_of_domain` naming its
-/// index and position.
+/// index and position. On outflow axes the grid spans [lo, hi] and a particle beyond it is binned
+/// in the outermost cell layer (its pairs are still found: every particle within the search
+/// radius of it lies in that layer or the next), until `shoal::run` removes it.
 
 #include <algorithm>
 #include <array>
@@ -57,7 +59,7 @@ public:
     void update(std::span<const vec_type> x) {
         if (x.size() >= std::numeric_limits<index_type>::max())
             throw_invalid("particle count", x.size(), "< 2^32 - 1");
-        domain_.check_positions(x);
+        domain_.check_positions(x, OutflowPositions::accept);
         setup_grid(x);
         bin(x);
     }

@@ -30,7 +30,7 @@ struct DamBreakGeometry {
     double tank_height = 3.0;
     /// A lid of wall particles on the tank (a closed box). Open by default, as in the
     /// experiments; a lid keeps a jet that runs up the far wall inside the tank, where over an
-    /// open top it would leave the tank or creep round the wall's top end into its layers.
+    /// open top it can leave the tank over a wall's top end (and is removed: build_dam_break).
     bool closed_top = false;
 
     void validate() const {
@@ -47,8 +47,13 @@ struct DamBreakGeometry {
 /// \brief Fills `particles` with the 2D dam break: the column on the lattice of spacing dx, and
 /// `layers` layers of wall particles around the tank (open top unless `g.closed_top`). `mass` as
 /// in add_fluid_block.
-/// Returns a closed domain around the tank and its walls, up to twice the tank's height: given
-/// to the solver, it turns a particle thrown out of the tank into a diagnosed failure.
+/// Returns the domain around the tank and its walls, from one dx below the bed's outer layer up to
+/// twice the tank's height, closed along y (a particle thrown that high stops the run). Along x,
+/// with a lid, it is closed one dx beyond the walls' outer layers: nothing can get out, so a
+/// particle that does is a diagnosed failure. Over an open top it is an outflow bound
+/// (boundary/outflow.hpp) at the walls' outer faces (layers dx from the inner ones): fluid thrown
+/// over a wall's top end is removed as soon as it is outside the wall, before it can slide down
+/// the wall's outer face to the bottom of the domain.
 template <class P>
 Domain<2, typename P::scalar_type> build_dam_break(P& particles, const DamBreakGeometry& g, double dx, double rho0, int layers,
                                                    double mass = 0) {
@@ -62,7 +67,9 @@ Domain<2, typename P::scalar_type> build_dam_break(P& particles, const DamBreakG
     add_fluid_block(particles, V(0, 0), V(S(g.column_width), S(g.column_height)), S(dx), S(rho0), 0, S(mass));
     add_wall_box(particles, V(0, 0), V(S(g.tank_length), S(g.tank_height)), S(dx), layers, S(rho0), !g.closed_top, S(mass));
     const S margin = S((layers + 1) * dx);
-    return Domain<2, S>{V(-margin, -margin), V(S(g.tank_length) + margin, S(2 * g.tank_height)), {Boundary::closed, Boundary::closed}};
+    const S x_margin = g.closed_top ? margin : S(layers * dx);
+    return Domain<2, S>{V(-x_margin, -margin), V(S(g.tank_length) + x_margin, S(2 * g.tank_height)),
+                        {g.closed_top ? Boundary::closed : Boundary::outflow, Boundary::closed}};
 }
 
 /// \brief Sets the solver options the dam break needs: the spacing dx and, for a weakly
@@ -79,7 +86,7 @@ void configure_dam_break(Options& o, double dx, const DamBreakGeometry& g = {}, 
 }
 
 /// \brief The dam break ready to run: builds the column and the tank's walls (as many layers as
-/// the solver's kernel needs) into `state`, and returns the solver on the tank's closed domain,
+/// the solver's kernel needs) into `state`, and returns the solver on the tank's domain (above),
 /// with a hydrostatic start for a solver that has one (WCSPH).
 template <class Solver>
 Solver make_dam_break(typename Solver::state_type& state, const typename Solver::Options& o, const DamBreakGeometry& g = {}) {
