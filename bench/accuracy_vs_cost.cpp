@@ -56,6 +56,7 @@ struct Outcome {
     std::string failure;
     double error = 0, wall_s = 0, ppe_iterations_mean = 0;
     std::size_t steps = 0, particles = 0;
+    std::size_t removed = 0;  // fluid particles thrown over the dam-break tank's walls (its outflow bounds)
 };
 
 // ---- the two problems ------------------------------------------------------------------------
@@ -89,6 +90,7 @@ void record(Outcome& out, const shoal::RunSummary& summary) {
     out.wall_s = summary.wall_s;
     out.steps = summary.steps;
     out.particles = summary.particles;
+    out.removed = summary.removed;
     out.ppe_iterations_mean = summary.steps ? summary.ppe_iterations / static_cast<double>(summary.steps) : 0.0;
 }
 
@@ -100,7 +102,7 @@ Outcome dam_break(const Config& c, const std::vector<shoal::FrontPoint>& experim
     shoal::configure_dam_break(o, dx, geometry);
     set_common<Solver>(o, c);
     typename Solver::state_type state;
-    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);  // closed: a particle thrown out of the tank stops the run
+    auto solver = shoal::make_dam_break<Solver>(state, o, geometry);  // open: fluid thrown over a wall is removed (and counted)
     auto ro = run_options(c, 3.0 / std::sqrt(2 * g / a));
     ro.output_every = ro.t_end / 60;
     std::vector<shoal::FrontPoint> front;
@@ -291,7 +293,7 @@ int main(int argc, char** argv) {
         const auto csv_path = std::filesystem::path(out_dir) / "accuracy_vs_cost.csv";
         std::ofstream csv(csv_path);
         csv << "problem,solver,kernel,h_over_dx,resolution,ppe_tolerance,pressure,dt,scalar,threads,finished,error,wall_s,steps,"
-               "particles,ppe_iterations_mean,failure\n";
+               "particles,ppe_iterations_mean,failure,removed\n";
         std::size_t k = 0;
         for (const Config& c : configs) {
             const Outcome r = run_config(c, experiment);
@@ -299,7 +301,7 @@ int main(int argc, char** argv) {
             std::snprintf(results, sizeof results, "%d,%d,%.6g,%.6g,%zu,%zu,%.4g,", shoal::max_threads(), r.finished ? 1 : 0, r.error,
                           r.wall_s, r.steps, r.particles, r.ppe_iterations_mean);
             const std::string line = row_prefix(c) + results;
-            csv << line << csv_text(r.failure) << '\n' << std::flush;
+            csv << line << csv_text(r.failure) << ',' << r.removed << '\n' << std::flush;
             std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.c_str());
         }
         csv.close();

@@ -112,8 +112,9 @@ def main():
         for name, r in picks:
             md.append(f"| {name} | {label(r)} | {r['error']:.3g} | {r['wall_s']:.3g} |" if r else f"| {name} | none | | |")
         md += ["", "Pareto front (no other finished run is both faster and more accurate):", "",
-               "| configuration | error | wall s | steps | particles |", "|---|---|---|---|---|"]
-        md += [f"| {label(r)} | {r['error']:.3g} | {r['wall_s']:.3g} | {r['steps']} | {r['particles']} |" for r in front]
+               "| configuration | error | wall s | steps | particles | removed over a wall |", "|---|---|---|---|---|---|"]
+        md += [f"| {label(r)} | {r['error']:.3g} | {r['wall_s']:.3g} | {r['steps']} | {r['particles']} | {r.get('removed') or 0} |"
+               for r in front]
         if failed:
             md += ["", "Did not finish:", "", "| configuration | reason |", "|---|---|"]
             md += [f"| {label(r)} | {r['failure'][:160] or 'no front history'} |" for r in failed]
