@@ -207,7 +207,13 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
         solver.domain();
         solver.particles_removed(map);
     };
-    if constexpr (supports_outflow) summary.has_outflow = solver.domain().any_outflow();
+    if constexpr (supports_outflow) {
+        summary.has_outflow = solver.domain().any_outflow();
+    } else if constexpr (requires { solver.domain().any_outflow(); }) {
+        if (solver.domain().any_outflow())
+            throw invalid_argument("shoal: the solver's domain has outflow axes, but the solver has no particles_removed(new_index) to be told "
+                                   "of removals; valid: open, closed or periodic axes for this solver");
+    }
     const double t0 = state.time;
     const double eps = 1e-12 * std::max(1.0, options.t_end);
     double next_output = options.output_every > 0 ? detail::next_multiple(t0, options.output_every) : options.t_end;

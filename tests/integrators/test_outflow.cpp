@@ -133,7 +133,31 @@ void check_outflow_run(const char* label) {
     CHECK(identical(resumed, state));
 }
 
+// A solver that has a domain but cannot be told of removals (no particles_removed).
+struct SolverWithoutRemovalHook {
+    using state_type = shoal::State<shoal::ParticlesFor<2, double, shoal::FieldList<shoal::field::PositionOld>>>;  // run's checks read it
+    static constexpr const char* name = "no-removal-hook";
+    shoal::Domain<2> bounds{V(0, 0), V(1, 1), {shoal::Boundary::outflow, shoal::Boundary::closed}};
+    [[nodiscard]] const shoal::Domain<2>& domain() const { return bounds; }
+    [[nodiscard]] shoal::TimeStepLimits limits(const state_type&) const { return {.cfl = 0.1}; }
+    void step(state_type& state, double dt) {
+        state.time += dt;
+        ++state.step;
+    }
+};
+
 }  // namespace
+
+TEST_CASE("a solver that cannot be told of removals is refused an outflow domain", "[integrators][outflow][errors]") {
+    SolverWithoutRemovalHook solver;
+    SolverWithoutRemovalHook::state_type state;
+    state.particles.resize(1);
+    CHECK_THROWS_WITH(shoal::run(solver, state, quiet(1.0), [](const auto&) {}),
+                      Contains("outflow axes") && Contains("particles_removed"));
+    CHECK(state.step == 0);
+    solver.bounds.boundary[0] = shoal::Boundary::closed;
+    CHECK(shoal::run(solver, state, quiet(1.0), [](const auto&) {}).steps == 20);  // dt 0.1 s, cut to land on the outputs every 0.05 s
+}
 
 TEST_CASE("remove_outflow drops the fluid beyond outflow bounds and maps the survivors' indices", "[integrators][outflow]") {
     using P = shoal::ParticlesFor<2, double>;
