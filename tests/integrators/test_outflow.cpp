@@ -6,8 +6,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -17,6 +15,8 @@
 #include "shoal/io/checkpoint.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
+
+#include "../support/identical_states.hpp"
 
 // One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
 namespace test_outflow {
@@ -65,19 +65,6 @@ typename Solver::Options small_tank_options() {
     typename Solver::Options o;
     shoal::configure_dam_break(o, dx, small_tank);
     return o;
-}
-
-// Every particle field of two states, byte for byte (through their checkpoints).
-template <class State>
-bool identical(const State& a, const State& b) {
-    if (a.particles.size() != b.particles.size() || a.time != b.time || a.step != b.step) return false;
-    const fs::path dir = fs::temp_directory_path() / "shoal_test_outflow";
-    fs::create_directories(dir);
-    shoal::write_checkpoint(dir / "a.ckp", a, "x");
-    shoal::write_checkpoint(dir / "b.ckp", b, "x");
-    std::ifstream ia(dir / "a.ckp", std::ios::binary), ib(dir / "b.ckp", std::ios::binary);
-    const std::vector<char> ba((std::istreambuf_iterator<char>(ia)), {}), bb((std::istreambuf_iterator<char>(ib)), {});
-    return ba == bb;
 }
 
 template <class Solver>
@@ -130,7 +117,7 @@ void check_outflow_run(const char* label) {
     shoal::read_checkpoint(file, resumed, shoal::checkpoint_signature<Solver>());
     REQUIRE(fluid_count(resumed.particles) == fluid - 1);
     shoal::run(solver_resumed, resumed, quiet(t_end), [](const auto&) {});
-    CHECK(identical(resumed, state));
+    CHECK(shoal_test::identical_states(resumed, state, file.parent_path()));
 }
 
 // A solver that has a domain but cannot be told of removals (no particles_removed).

@@ -20,6 +20,8 @@
 #include "shoal/run.hpp"
 #include "shoal/scenes/dam_break.hpp"
 
+#include "../support/identical_states.hpp"
+
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
@@ -42,13 +44,7 @@ typename Solver::state_type dam_break(const typename Solver::Options& o) {
 // Every particle field of two states, byte for byte.
 template <class State>
 bool identical(const State& a, const State& b) {
-    if (a.particles.size() != b.particles.size() || a.time != b.time || a.step != b.step) return false;
-    const fs::path fa = scratch("a.ckp"), fb = scratch("b.ckp");
-    shoal::write_checkpoint(fa, a, "x");
-    shoal::write_checkpoint(fb, b, "x");
-    std::ifstream ia(fa, std::ios::binary), ib(fb, std::ios::binary);
-    const std::vector<char> ba((std::istreambuf_iterator<char>(ia)), {}), bb((std::istreambuf_iterator<char>(ib)), {});
-    return ba == bb;
+    return shoal_test::identical_states(a, b, fs::temp_directory_path() / "shoal_test_checkpoint");
 }
 
 shoal::RunOptions run_to(double t_end, const fs::path& checkpoint = {}) {
