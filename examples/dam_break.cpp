@@ -46,6 +46,7 @@ int simulate(const Options& opt) {
     shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
+    if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;
     if constexpr (requires { so.scheme; }) so.scheme = opt.wcsph_scheme == "verlet" ? Solver::Scheme::verlet : Solver::Scheme::symplectic;
     typename Solver::state_type state;
     // Open top: fluid thrown out over a wall is removed (summary: removed=N); with --closed-top a
@@ -103,8 +104,11 @@ int with_kernel(const Options& opt) {
     if (opt.solver == "wcsph") return simulate<Kernel, shoal::WCSPH<2, double, Kernel>>(opt);
     std::fprintf(stderr, "dam_break: warning: the ISPH solver is experimental and not yet validated\n");
     if (opt.ppe_operator == "morris") return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
-    // The consistent operator near the free surface (Morris elsewhere) with the stabilised source.
-    return simulate<Kernel, shoal::ConsistentISPH<2, double, Kernel>>(opt);
+    // The consistent operator near the free surface (Morris elsewhere) with the stabilised source,
+    // and Fickian shifting, off unless --shifting A > 0 (experimental: docs/isph_status.md, session 18).
+    using Consistent = shoal::ConsistentISPH<2, double, Kernel, shoal::Newtonian, shoal::MorrisViscosity,
+                                             shoal::EigenBiCGSTAB<shoal::SurfaceBlockAMG>, shoal::WallCollision, shoal::FickianShifting>;
+    return simulate<Kernel, Consistent>(opt);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ struct Options : examples::RunControl {
     std::string probe_heights;  // comma-separated heights of pressure sensors on the downstream wall, m
     double alpha = 0.02;        // WCSPH artificial viscosity
     double wall_clearance = 0.5;  // ConsistentISPH's wall contact (boundary/wall_contact.hpp), in dx
+    double shifting = 0.0;        // ConsistentISPH's Fickian shifting coefficient A (0: none)
 };
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
@@ -56,6 +57,10 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .number("wall-clearance", opt.wall_clearance,
                 "ISPH (consistent operator): a fluid particle closer than this many dx to a wall particle loses its approach velocity",
                 1e-3, 1.0)
+        .number("shifting", opt.shifting,
+                "ISPH (consistent operator): Fickian shifting coefficient A (Lind et al. 2012; 0: none). Experimental: it keeps particles "
+                "from clumping, but with A = 2 the fluid expands (docs/isph_status.md, session 18)",
+                0.0, 100.0)
         .number("alpha", opt.alpha, "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .choice("wcsph-scheme", opt.wcsph_scheme, "WCSPH time integration: symplectic (two rate evaluations per step) or verlet (one)",
                 {"symplectic", "verlet"});

@@ -22,18 +22,22 @@ struct NoShifting {
 /// \f$ \delta r_i = -A\,h\,|v_i|\,\Delta t\,\nabla C_i \f$ with
 /// \f$ \nabla C_i = \sum_j (m_j/\rho_j)(1 + R (W_{ij}/W(\Delta x))^4)\nabla_i W_{ij} \f$;
 /// on free-surface particles only the tangential part is kept (normal n = -grad C / |grad C|),
-/// and |delta r| is capped at `max_fraction` dx.
+/// and |delta r| is capped at `max_fraction` dx. Shifting keeps particles from clumping where
+/// the pressure goes negative (a thinning jet, a splash): without it, the cubic spline's kernel
+/// gradient, which vanishes as r -> 0, lets pairs close to 0.001 dx, and a tight clump linked to
+/// the bulk by a few particles takes a huge pressure (docs/isph_status.md, session 18).
 struct FickianShifting {
     static constexpr bool enabled = true;
-    double coefficient = 2.0;    ///< A
+    double coefficient = 2.0;    ///< A (0: no shifting, decided at run time)
     double tensile = 0.2;        ///< R
     double max_fraction = 0.2;   ///< cap on |delta r| / dx
     void validate() const {
-        require_positive("shifting coefficient", coefficient);
+        require_non_negative("shifting coefficient", coefficient);
         require_non_negative("shifting tensile", tensile);
         require_positive("shifting max_fraction", max_fraction);
     }
 
+    [[nodiscard]] bool active() const { return coefficient > 0; }
     /// \brief The shift of one particle, given its concentration gradient.
     template <class S, int Dim>
     [[nodiscard]] Vec<S, Dim> shift(const Vec<S, Dim>& grad_c, S h, S speed, S dt, S dx, bool at_surface) const {

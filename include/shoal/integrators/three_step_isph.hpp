@@ -255,7 +255,8 @@ public:
         // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)).
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * S_dt * (v[i] + v_old[i])));
-        if constexpr (Shifting::enabled) shift_particles(p, S_dt);
+        if constexpr (Shifting::enabled)
+            if (options_.shifting.active()) shift_particles(p, S_dt);
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/2);
         state.time += dt_in;
         ++state.step;
@@ -802,10 +803,12 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// by default (`PressureSolver`). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
 /// out of the wall particles: without it, a dam break's run-up ends inside the far wall's first
 /// particle layer and the pressure rows there lose their consistency (docs/isph_status.md).
+/// `Shifting`: NoShifting by default (every validation figure); FickianShifting keeps the
+/// particles of a violent splash from clumping (the dam break at dx = 0.01 m needs it).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>,
-          class WallContact = WallCollision>
+          class WallContact = WallCollision, class Shifting = NoShifting>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, PressureSolver, Viscous,
-                                     StabilisedSource, ConsistentSurface<Rheology>, NoShifting, ConsistentLaplacian, WallContact>;
+                                     StabilisedSource, ConsistentSurface<Rheology>, Shifting, ConsistentLaplacian, WallContact>;
 
 }  // namespace shoal
