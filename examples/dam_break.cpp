@@ -47,6 +47,7 @@ int simulate(const Options& opt) {
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;
+    if constexpr (requires { so.wall_contact.pair_clearance; }) so.wall_contact.pair_clearance = opt.pair_clearance;
     if constexpr (requires { so.scheme; }) so.scheme = opt.wcsph_scheme == "verlet" ? Solver::Scheme::verlet : Solver::Scheme::symplectic;
     typename Solver::state_type state;
     // Open top: fluid thrown out over a wall is removed (summary: removed=N); with --closed-top a
@@ -105,7 +106,9 @@ int with_kernel(const Options& opt) {
     std::fprintf(stderr, "dam_break: warning: the ISPH solver is experimental and not yet validated\n");
     if (opt.ppe_operator == "morris") return simulate<Kernel, shoal::ThreeStepISPH<2, double, Kernel>>(opt);
     // The consistent operator near the free surface (Morris elsewhere) with the stabilised source,
-    // and Fickian shifting, off unless --shifting A > 0 (experimental: docs/isph_status.md, session 18).
+    // fluid-fluid collisions below --pair-clearance (0.5 dx: without them the splash at dx = 0.01 m
+    // clumps particles and a clump took 2.6e7 Pa), and Fickian shifting, off unless --shifting A > 0
+    // (experimental). docs/isph_status.md, session 18.
     using Consistent = shoal::ConsistentISPH<2, double, Kernel, shoal::Newtonian, shoal::MorrisViscosity,
                                              shoal::EigenBiCGSTAB<shoal::SurfaceBlockAMG>, shoal::WallCollision, shoal::FickianShifting>;
     return simulate<Kernel, Consistent>(opt);

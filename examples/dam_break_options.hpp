@@ -26,6 +26,7 @@ struct Options : examples::RunControl {
     double alpha = 0.02;        // WCSPH artificial viscosity
     double wall_clearance = 0.5;  // ConsistentISPH's wall contact (boundary/wall_contact.hpp), in dx
     double shifting = 0.0;        // ConsistentISPH's Fickian shifting coefficient A (0: none)
+    double pair_clearance = 0.5;  // ConsistentISPH's fluid-fluid collision distance, in dx (0: none)
 };
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
@@ -57,6 +58,10 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .number("wall-clearance", opt.wall_clearance,
                 "ISPH (consistent operator): a fluid particle closer than this many dx to a wall particle loses its approach velocity",
                 1e-3, 1.0)
+        .number("pair-clearance", opt.pair_clearance,
+                "ISPH (consistent operator): two fluid particles closer than this many dx lose their approach velocity "
+                "(momentum-conserving collision; keeps the splash from clumping; 0: off)",
+                0.0, 1.0)
         .number("shifting", opt.shifting,
                 "ISPH (consistent operator): Fickian shifting coefficient A (Lind et al. 2012; 0: none). Experimental: it keeps particles "
                 "from clumping, but with A = 2 the fluid expands (docs/isph_status.md, session 18)",

@@ -1,6 +1,7 @@
 // The wall-contact policy (boundary/wall_contact.hpp): a fluid particle closer than the clearance
 // to a wall particle loses its approach velocity along the smooth wall normal, keeps its
-// tangential velocity, and a still tank never triggers it.
+// tangential velocity, and a still tank never triggers it; likewise a close fluid pair with
+// pair collisions on, momentum conserved.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -104,6 +105,46 @@ TEST_CASE("WallCollision removes the approach velocity along the wall normal and
     }
 }
 
+// Two fluid particles, far from any wall, closer than the pair clearance.
+TEST_CASE("WallCollision with pair_clearance: a close fluid pair loses its approach velocity, momentum conserved", "[isph][walls]") {
+    auto collide = [](double separation, V v_a, V v_b, double m_a, double m_b, double pair_clearance) {
+        std::vector<V> x{V(0.0, 0.0), V(separation * dx * 0.6, separation * dx * 0.8)};  // along n = (0.6, 0.8)
+        std::vector<V> v{v_a, v_b};
+        std::vector<double> m{m_a, m_b};
+        std::vector<unsigned char> fluid{1, 1}, contact;
+        Hood hood(1.3 * dx, {});
+        hood.update(x);
+        shoal::WallCollision policy;
+        policy.pair_clearance = pair_clearance;
+        const std::size_t touched = policy.apply(hood, std::span<const unsigned char>(fluid), std::span<V>(v), dx, contact,
+                                                 std::span<const double>(m));
+        return std::pair{v, touched};
+    };
+    const V n(0.6, 0.8);
+    SECTION("equal masses, approaching: both leave with the mean normal velocity, the tangential kept") {
+        const auto [v, touched] = collide(0.3, V(1.0, 2.0), V(-1.0, -1.0), 1.0, 1.0, 0.5);
+        const V t(-0.8, 0.6);
+        std::printf("pair collision: v_a = (%.6g, %.6g), v_b = (%.6g, %.6g)\n", v[0][0], v[0][1], v[1][0], v[1][1]);
+        CHECK(touched == 2);
+        CHECK(std::abs((v[0] - v[1]).dot(n)) < 1e-12);
+        CHECK(std::abs(v[0].dot(t) - V(1.0, 2.0).dot(t)) < 1e-12);
+        CHECK(std::abs(v[1].dot(t) - V(-1.0, -1.0).dot(t)) < 1e-12);
+        CHECK((v[0] + v[1] - V(0.0, 1.0)).norm() < 1e-12);
+    }
+    SECTION("unequal masses: momentum conserved, approach removed") {
+        const V a(0.5, 3.0), b(0.0, -2.0);
+        const auto [v, touched] = collide(0.2, a, b, 1.0, 3.0, 0.5);
+        CHECK(touched == 2);
+        CHECK(std::abs((v[0] - v[1]).dot(n)) < 1e-12);
+        CHECK((1.0 * v[0] + 3.0 * v[1] - (1.0 * a + 3.0 * b)).norm() < 1e-12);
+    }
+    SECTION("receding, beyond the clearance, or with pair collisions off: untouched") {
+        CHECK(collide(0.3, V(-1.0, -1.0), V(1.0, 2.0), 1.0, 1.0, 0.5).second == 0);
+        CHECK(collide(0.6, V(1.0, 2.0), V(-1.0, -1.0), 1.0, 1.0, 0.5).second == 0);
+        CHECK(collide(0.3, V(1.0, 2.0), V(-1.0, -1.0), 1.0, 1.0, 0.0).second == 0);
+    }
+}
+
 TEST_CASE("WallCollision: bad parameters are refused with their names", "[isph][walls][errors]") {
     shoal::WallCollision policy;
     policy.clearance = 0;
@@ -111,12 +152,16 @@ TEST_CASE("WallCollision: bad parameters are refused with their names", "[isph][
     policy = {};
     policy.restitution = 1.5;
     CHECK_THROWS_WITH(policy.validate(), Catch::Matchers::Contains("wall_contact restitution"));
+    policy = {};
+    policy.pair_clearance = -0.1;
+    CHECK_THROWS_WITH(policy.validate(), Catch::Matchers::Contains("wall_contact pair_clearance"));
 }
 
 TEST_CASE("ConsistentISPH: a still tank never triggers the wall contact", "[isph][walls]") {
     using Solver = shoal::ConsistentISPH<2>;
     typename Solver::Options o;
     o.sph.dx = dx;
+    o.wall_contact.pair_clearance = 0.5;  // and no fluid pair comes that close
     typename Solver::state_type state;
     const double mass = shoal::lattice_mass<shoal::QuinticSpline<2>>(dx, o.sph.h(), o.sph.rho0);
     shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, 0.4), dx, o.sph.rho0, 0, mass);
@@ -127,7 +172,7 @@ TEST_CASE("ConsistentISPH: a still tank never triggers the wall contact", "[isph
         solver.step(state, 1e-3);
         contacts += solver.last_wall_contacts();
     }
-    std::printf("still tank, 50 steps of 1 ms: %zu wall contacts\n", contacts);
+    std::printf("still tank, 50 steps of 1 ms: %zu wall and pair contacts\n", contacts);
     CHECK(contacts == 0);
 }
 

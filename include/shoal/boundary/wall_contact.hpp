@@ -44,23 +44,36 @@ struct NoWallContact {
 /// sits dx from the first wall layer, so with the default clearance of 0.5 dx the constraint
 /// acts only on a particle that has already come halfway into the gap, and costs a still tank
 /// nothing (tests/integrators/test_wall_contact.cpp).
+///
+/// With `pair_clearance` > 0 the same collision acts between fluid particles (the MPS collision
+/// model proper, Lee et al. 2011): a fluid pair closer than pair_clearance dx that approaches
+/// exchanges the approach velocity along the pair direction n_ij = r_ij / |r_ij|, shared by mass
+/// so that momentum is conserved:
+/// \f[ v_i \leftarrow v_i - (1 + e)\,\frac{m_j}{m_i + m_j}\,\min(0,\, (v_i - v_j)\cdot n_{ij})\, n_{ij}, \f]
+/// summed over i's close pairs, all from the velocities before the pass (so the result does not
+/// depend on the thread count). It keeps particles from clumping where the pressure is negative:
+/// with the cubic spline, whose kernel gradient vanishes as r -> 0, a splash otherwise closes
+/// pairs to 0.001 dx, and a tight clump took 2.6e7 Pa (docs/isph_status.md, session 18).
 struct WallCollision {
     static constexpr bool enabled = true;
-    double clearance = 0.5;    ///< trigger distance to the nearest wall particle, in units of dx
-    double restitution = 0.0;  ///< e: 0 removes the approach, 1 reflects it
+    double clearance = 0.5;       ///< trigger distance to the nearest wall particle, in units of dx
+    double restitution = 0.0;     ///< e: 0 removes the approach, 1 reflects it
+    double pair_clearance = 0.0;  ///< trigger distance between two fluid particles, in dx (0: no pair collisions)
 
     void validate() const {
         require_in_range("wall_contact clearance", clearance, 1e-3, 1.0);
         require_in_range("wall_contact restitution", restitution, 0.0, 1.0);
+        require_in_range("wall_contact pair_clearance", pair_clearance, 0.0, 1.0);
     }
 
     /// \brief Applies the constraint to the fluid velocities `v` at the neighbour lists' current
     /// positions and returns how many particles' velocities it changed (`contact`: scratch, 1
     /// where particle i's changed). Each particle changes only its own velocity and reads only
-    /// wall velocities, so the result does not depend on the thread count.
+    /// wall velocities, so the result does not depend on the thread count. `mass` weights the
+    /// pair collisions (empty: equal masses).
     template <class Hood, class Scalar, int Dim>
     std::size_t apply(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
-                      std::vector<unsigned char>& contact) const {
+                      std::vector<unsigned char>& contact, std::span<const Scalar> mass = {}) const {
         using vec_type = Vec<Scalar, Dim>;
         const Scalar trigger = static_cast<Scalar>(clearance) * dx;
         const Scalar trigger_sq = trigger * trigger;
@@ -92,7 +105,36 @@ struct WallCollision {
             v[i] -= (Scalar(1) + e) * approach * n;
             contact[i] = 1;
         });
+        if (pair_clearance > 0) collide_pairs(hood, is_fluid, v, dx, contact, mass);
         return static_cast<std::size_t>(std::count(contact.begin(), contact.end(), 1));
+    }
+
+private:
+    template <class Hood, class Scalar, int Dim>
+    void collide_pairs(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
+                       std::vector<unsigned char>& contact, std::span<const Scalar> mass) const {
+        using vec_type = Vec<Scalar, Dim>;
+        const Scalar trigger = static_cast<Scalar>(pair_clearance) * dx;
+        const Scalar trigger_sq = trigger * trigger;
+        const auto e = static_cast<Scalar>(restitution);
+        std::vector<vec_type> change(v.size(), vec_type::Zero());
+        Hood::parallel_for(v.size(), [&](std::size_t i) {
+            if (!is_fluid[i]) return;
+            vec_type sum = vec_type::Zero();
+            bool touched = false;
+            hood.search().for_each_neighbour(i, [&](std::size_t j, const vec_type& r_ij, Scalar r2) {
+                if (!is_fluid[j] || r2 >= trigger_sq || !(r2 > Scalar(0))) return;
+                const vec_type n = r_ij / std::sqrt(r2);
+                const Scalar approach = (v[i] - v[j]).dot(n);
+                if (approach >= Scalar(0)) return;
+                const Scalar share = mass.empty() ? Scalar(0.5) : mass[j] / (mass[i] + mass[j]);
+                sum -= (Scalar(1) + e) * share * approach * n;
+                touched = true;
+            });
+            change[i] = sum;
+            if (touched) contact[i] = 1;
+        });
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] += change[i];
     }
 };
 

@@ -250,7 +250,8 @@ public:
         // A fluid particle that has come too close to a wall particle (at r*) loses its
         // wall-normal approach velocity before the position update (WallContact policy).
         if constexpr (WallContact::enabled)
-            last_wall_contacts_ = options_.wall_contact.apply(hood_, std::span<const unsigned char>(is_fluid_), v, options_.sph.dx, wall_contact_);
+            last_wall_contacts_ = options_.wall_contact.apply(hood_, std::span<const unsigned char>(is_fluid_), v, options_.sph.dx, wall_contact_,
+                                                              std::span<const Scalar>(p[field::mass]));
 
         // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)).
         for (std::size_t i = 0; i < n; ++i)
