@@ -68,9 +68,9 @@ struct WallCollision {
 
     /// \brief Applies the constraint to the fluid velocities `v` at the neighbour lists' current
     /// positions and returns how many particles' velocities it changed (`contact`: scratch, 1
-    /// where particle i's changed). Each particle changes only its own velocity and reads only
-    /// wall velocities, so the result does not depend on the thread count. `mass` weights the
-    /// pair collisions (empty: equal masses).
+    /// where particle i's changed). Each particle changes only its own velocity, from wall
+    /// velocities and (pair collisions) the fluid velocities before that pass, so the result does
+    /// not depend on the thread count. `mass` weights the pair collisions (empty: equal masses).
     template <class Hood, class Scalar, int Dim>
     std::size_t apply(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<Vec<Scalar, Dim>> v, Scalar dx,
                       std::vector<unsigned char>& contact, std::span<const Scalar> mass = {}) const {

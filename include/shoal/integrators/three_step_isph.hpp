@@ -247,8 +247,9 @@ public:
         pressure_gradient(m, P, accel_);
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) v[i] -= S_dt * accel_[i];
-        // A fluid particle that has come too close to a wall particle (at r*) loses its
-        // wall-normal approach velocity before the position update (WallContact policy).
+        // A fluid particle that has come too close to a wall particle (at r*), or with pair
+        // collisions to another fluid particle, loses its approach velocity before the position
+        // update (WallContact policy).
         if constexpr (WallContact::enabled)
             last_wall_contacts_ = options_.wall_contact.apply(hood_, std::span<const unsigned char>(is_fluid_), v, options_.sph.dx, wall_contact_,
                                                               std::span<const Scalar>(p[field::mass]));
@@ -804,8 +805,9 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// by default (`PressureSolver`). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
 /// out of the wall particles: without it, a dam break's run-up ends inside the far wall's first
 /// particle layer and the pressure rows there lose their consistency (docs/isph_status.md).
-/// `Shifting`: NoShifting by default (every validation figure); FickianShifting keeps the
-/// particles of a violent splash from clumping (the dam break at dx = 0.01 m needs it).
+/// `Shifting`: NoShifting by default (every validation figure); FickianShifting is experimental
+/// (on the dam break it stops the splash clumping but lets the fluid expand; what the dam break
+/// at dx = 0.01 m uses instead is `WallCollision::pair_clearance`; docs/isph_status.md, session 18).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>,
           class WallContact = WallCollision, class Shifting = NoShifting>
