@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """A beach run killed with SIGINT or SIGTERM writes a final checkpoint and exits with 130 / 143;
 restarted from it (--restart) it ends with the same files, byte for byte, as an uninterrupted
-run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot (and for dam_break, front.csv). A mismatched checkpoint is
-refused with exit code 2 and a message naming --restart.
+run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot (and for dam_break, front.csv). So does an
+open-tank dam_break resumed from a checkpoint that lacks the particles its outflow removed. A mismatched checkpoint
+is refused with exit code 2 and a message naming --restart.
 
 usage: check_restart.py OPEN_BEACH SEAWALL DAM_BREAK WORK_DIR
 """
@@ -59,6 +60,35 @@ for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
                      "metrics.csv")
 stop_and_restart("dam_break", dam_break, ["--dx", "0.1", "--t-end", "0.6", "--output-every", "0.02", "--vtu-every", "0.2",
                                           "--threads", "1"], ("front.csv",), "0.1", signal.SIGINT, 130, "front.csv")
+
+# An open tank loses the fluid thrown over its walls (outflow), so a checkpoint written after a
+# removal holds fewer particles than the tank is built with. A short tank with walls just above
+# the column: the ISPH surge runs up the far wall and over its top, two particles are removed
+# by t = 0.55 s. The run to 0.6 s ends with a checkpoint; resumed to 0.8 s, it must end with the
+# files of the uninterrupted run to 0.8 s.
+def summary_field(err, name):
+    line = [l for l in err.splitlines() if l.startswith("summary:")][-1]
+    return int(dict(f.split("=") for f in line.split()[1:])[name])
+
+
+tank = [dam_break, "--solver", "isph", "--dx", "0.1", "--tank-length", "1.5", "--tank-height", "2.1", "--output-every", "0.02",
+        "--vtu-every", "0.2", "--threads", "1"]
+whole, part = work / "outflow_whole", work / "outflow_resumed"
+first = subprocess.run([*tank, "--t-end", "0.8", "--out", str(whole)], capture_output=True, text=True, timeout=300)
+second = subprocess.run([*tank, "--t-end", "0.6", "--checkpoint-every", "0.6", "--out", str(part)], capture_output=True, text=True,
+                        timeout=300)
+removed = summary_field(second.stderr, "removed") if second.returncode == 0 else -1
+report(first.returncode == 0 and removed > 0, f"dam_break outflow: {removed} particles removed before the checkpoint at t = 0.6 s",
+       second.stderr.strip()[-200:])
+resumed = subprocess.run([*tank, "--t-end", "0.8", "--out", str(part), "--restart", str(part / "checkpoint.bin")], capture_output=True,
+                         text=True, timeout=300)
+built = summary_field(first.stderr, "particles") if first.returncode == 0 else 0
+count = summary_field(resumed.stderr, "particles") if resumed.returncode == 0 else -1
+report(resumed.returncode == 0 and count == built - removed,
+       f"dam_break outflow: restart from a checkpoint of {count} particles (the tank is built with {built})", resumed.stderr.strip()[-200:])
+for name in ("front.csv", "particles.pvd", "particles_4.vtu"):
+    report((whole / name).exists() and (part / name).exists() and filecmp.cmp(whole / name, part / name, shallow=False),
+           f"dam_break outflow: {name} identical to the uninterrupted run")
 
 # A checkpoint of another flume (the seawall) is refused before anything is written.
 wall = work / "wall"
