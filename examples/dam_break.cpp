@@ -44,7 +44,7 @@ template <template <int, class> class Kernel, class Solver>
 int simulate(const Options& opt) {
     typename Solver::Options so;
     shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
-    so.cfl = opt.cfl;
+    so.cfl = cfl_for(opt);
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;

@@ -27,8 +27,14 @@ struct Options : examples::RunControl {
     double wall_clearance = 0.5;  // ConsistentISPH's wall contact (boundary/wall_contact.hpp), in dx
     double shifting = 0.0;        // ConsistentISPH's Fickian shifting coefficient A (0: none)
     double pair_clearance = 0.5;  // ConsistentISPH's fluid-fluid collision distance, in dx (0: none)
-    double cfl = 0.2;             // the solvers' Courant number (both default to 0.2)
+    std::optional<double> cfl;    // the Courant number; absent: cfl_for(solver)
 };
+
+// The default Courant number. ISPH: 0.4, twice the library's 0.2. Measured on this dam break
+// (open tank, cubic, 1 s): the same front against Martin & Moyce to 0.3 % at dx = 0.05, 0.02 and
+// 0.01 m, in 0.61-0.68 of the steps and 0.62-0.66 of the wall time (docs/benchmarks.md, session
+// 19). WCSPH: the library's acoustic 0.2.
+inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.4 : 0.2); }
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
     return shoal::parse_number_list("probe-heights", text, 0.0, tank_height, false, "height (m)");
@@ -46,10 +52,10 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .number("dx", opt.dx, "particle spacing, m", 1e-4, 1.0)
         .number("t-end", opt.t_end, "simulated time, s", 1e-6, 1e4)
         .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive)", 1e-9, 1.0)
-        .number("cfl", opt.cfl,
-                "adaptive dt: Courant number C, dt <= C h / |V|max (ISPH) or C h / (c0 + |V|max) (WCSPH); "
-                "larger is faster and less accurate (docs/benchmarks.md, time to solution)",
-                1e-3, 1.0)
+        .optional_number("cfl", opt.cfl,
+                         "adaptive dt: Courant number C, dt <= C h / |V|max (ISPH) or C h / (c0 + |V|max) (WCSPH) "
+                         "(absent: 0.4 for isph, 0.2 for wcsph; docs/benchmarks.md, time to solution)",
+                         1e-3, 1.0)
         .number("column-width", opt.geometry.column_width, "water column width a, m", 1e-3, 1e3)
         .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
         .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)
