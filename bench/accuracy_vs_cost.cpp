@@ -8,7 +8,8 @@
 // Choices: solver (wcsph, wcsph-verlet = WCSPH with Verlet time stepping, isph = ConsistentISPH,
 // isph-paper = the paper's composition), kernel,
 // h/dx, resolution (a/dx or particles across), PPE tolerance, implicit (BiCGSTAB) or explicit
-// (Jacobi relaxation) pressure, fixed dt (the paper's 2e-5 s) or adaptive, float or double.
+// (Jacobi relaxation) pressure, fixed dt (the paper's 2e-5 s) or adaptive, the adaptive dt's
+// Courant number (dam break, wcsph and isph: 0.1 and 0.4 besides the default 0.2), float or double.
 // The grid varies one choice at a time around each solver's default, plus a resolution sweep
 // of every solver (docs/benchmarks.md lists it).
 //
@@ -49,6 +50,7 @@ struct Config {
     std::string pressure = "implicit";
     std::optional<double> dt{};   // fixed; absent: adaptive
     std::string scalar = "double";
+    double cfl = 0.2;             // the Courant number of the adaptive dt (both solvers' default)
 };
 
 struct Outcome {
@@ -68,6 +70,7 @@ template <class Solver>
 void set_common(typename Solver::Options& o, const Config& c) {
     using S = decltype(o.sph.dx);
     o.sph.h_over_dx = static_cast<S>(c.h_over_dx);
+    o.cfl = c.cfl;
     if constexpr (requires { o.pressure.tolerance; }) o.pressure.tolerance = c.ppe_tolerance;
     if constexpr (requires { o.scheme; })
         if (c.solver == "wcsph-verlet") o.scheme = decltype(o.scheme)::verlet;
@@ -232,6 +235,13 @@ std::vector<Config> grid(bool reduced) {
                 c.scalar = "float";  // ISPH solves its pressure system in double, to the same tolerance
                 out.push_back(c);
             }
+            if (!reduced && problem == "dam_break" && (solver == "wcsph" || solver == "isph")) {
+                for (double cfl : {0.1, 0.4}) {  // the adaptive dt's Courant number (Poiseuille: the viscous limit binds)
+                    Config c = base;
+                    c.cfl = cfl;
+                    out.push_back(c);
+                }
+            }
             if (!reduced) {  // the paper's fixed dt, at the coarsest resolution (20,000-35,000 steps)
                 Config c = base;
                 c.resolution = coarse;
@@ -293,7 +303,7 @@ int main(int argc, char** argv) {
         const auto csv_path = std::filesystem::path(out_dir) / "accuracy_vs_cost.csv";
         std::ofstream csv(csv_path);
         csv << "problem,solver,kernel,h_over_dx,resolution,ppe_tolerance,pressure,dt,scalar,threads,finished,error,wall_s,steps,"
-               "particles,ppe_iterations_mean,failure,removed\n";
+               "particles,ppe_iterations_mean,failure,removed,cfl\n";
         std::size_t k = 0;
         for (const Config& c : configs) {
             const Outcome r = run_config(c, experiment);
@@ -301,7 +311,7 @@ int main(int argc, char** argv) {
             std::snprintf(results, sizeof results, "%d,%d,%.6g,%.6g,%zu,%zu,%.4g,", shoal::max_threads(), r.finished ? 1 : 0, r.error,
                           r.wall_s, r.steps, r.particles, r.ppe_iterations_mean);
             const std::string line = row_prefix(c) + results;
-            csv << line << csv_text(r.failure) << ',' << r.removed << '\n' << std::flush;
+            csv << line << csv_text(r.failure) << ',' << r.removed << ',' << c.cfl << '\n' << std::flush;
             std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.c_str());
         }
         csv.close();

@@ -32,6 +32,8 @@ def label(r):
     if not r["solver"].startswith("wcsph"):
         parts.append("explicit pressure" if r["pressure"] == "explicit" else f"tol {r['ppe_tolerance']}")
     parts.append("dt " + r["dt"])
+    if r["dt"] == "adaptive" and r.get("cfl", "0.2") != "0.2":  # the adaptive dt's Courant number, when not the default
+        parts.append("CFL " + r["cfl"])
     parts.append(r["scalar"])
     return ", ".join(parts)
 
