@@ -116,7 +116,10 @@ public:
         Shifting shifting{};
         Laplacian laplacian{};
         WallContact wall_contact{};
-        double cfl = 0.2;  ///< C in dt <= C h / |V|max
+        /// C in dt <= C h / |V|max. On the dam break (docs/benchmarks.md, session 19) 0.4 gives the
+        /// same front in 0.62-0.66 of the wall time (the dam_break driver's ISPH default), while at
+        /// 0.1 the time step of ConsistentISPH (quintic, a/dx = 20) collapses before T = 3.
+        double cfl = 0.2;
         /// C_p in dt <= C_p h / sqrt(P_max / rho): the wall coupling makes a still tank unstable
         /// above dt = (0.69-0.76) h / sqrt(g H) (measured, ConsistentISPH, cubic spline, depth H =
         /// 0.4-1.6 m, dx = 0.005-0.02 m), a limit that the body-force one (0.25 sqrt(h/g)) misses
