@@ -26,6 +26,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -310,9 +311,10 @@ int main(int argc, char** argv) {
             char results[256];
             std::snprintf(results, sizeof results, "%d,%d,%.6g,%.6g,%zu,%zu,%.4g,", shoal::max_threads(), r.finished ? 1 : 0, r.error,
                           r.wall_s, r.steps, r.particles, r.ppe_iterations_mean);
-            const std::string line = row_prefix(c) + results;
-            csv << line << csv_text(r.failure) << ',' << r.removed << ',' << c.cfl << '\n' << std::flush;
-            std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.c_str());
+            std::ostringstream line;
+            line << row_prefix(c) << results << csv_text(r.failure) << ',' << r.removed << ',' << c.cfl;
+            csv << line.str() << '\n' << std::flush;
+            std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.str().c_str());
         }
         csv.close();
         const std::string cmd = "/usr/bin/python3 \"" SHOAL_PLOT_ACCURACY_SCRIPT "\" \"" + csv_path.string() + "\" \"" +

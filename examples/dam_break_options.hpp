@@ -32,7 +32,7 @@ struct Options : examples::RunControl {
 
 // The default Courant number. ISPH: 0.4, twice the library's 0.2. Measured on this dam break
 // (open tank, cubic, 1 s): the same front against Martin & Moyce to 0.3 % at dx = 0.05, 0.02 and
-// 0.01 m, in 0.61-0.68 of the steps and 0.62-0.66 of the wall time (docs/benchmarks.md, session
+// 0.01 m, in 0.66-0.68 of the steps and 0.62-0.66 of the wall time (docs/benchmarks.md, session
 // 19). WCSPH: the library's acoustic 0.2.
 inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.4 : 0.2); }
 

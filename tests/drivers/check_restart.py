@@ -50,9 +50,15 @@ def stop_and_restart(label, exe, args, files, every, sig, code, progress_file):
     resumed = subprocess.run([exe, *args, "--out", str(out), "--restart", str(out / "checkpoint.bin")], capture_output=True,
                              text=True, timeout=300)
     report(resumed.returncode == 0, f"{label} {sig.name}: restart", resumed.stderr.strip()[-200:])
+    same_outputs(f"{label} {sig.name}", whole, out, files)
+
+
+def same_outputs(label, whole, resumed, files):
+    """Reports whether `files`, the .pvd series and the last VTU snapshot of the two runs are byte-identical."""
     last_vtu = sorted(whole.glob("particles_*.vtu"), key=lambda p: int(p.stem.split("_")[1]))[-1].name
     for name in (*files, "particles.pvd", last_vtu):
-        report(filecmp.cmp(whole / name, out / name, shallow=False), f"{label} {sig.name}: {name} identical to the uninterrupted run")
+        report((resumed / name).exists() and filecmp.cmp(whole / name, resumed / name, shallow=False),
+               f"{label}: {name} identical to the uninterrupted run")
 
 
 for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
@@ -86,9 +92,8 @@ built = summary_field(first.stderr, "particles") if first.returncode == 0 else 0
 count = summary_field(resumed.stderr, "particles") if resumed.returncode == 0 else -1
 report(resumed.returncode == 0 and count == built - removed,
        f"dam_break outflow: restart from a checkpoint of {count} particles (the tank is built with {built})", resumed.stderr.strip()[-200:])
-for name in ("front.csv", "particles.pvd", "particles_4.vtu"):
-    report((whole / name).exists() and (part / name).exists() and filecmp.cmp(whole / name, part / name, shallow=False),
-           f"dam_break outflow: {name} identical to the uninterrupted run")
+if first.returncode == 0:
+    same_outputs("dam_break outflow", whole, part, ("front.csv",))
 
 # A checkpoint of another flume (the seawall) is refused before anything is written.
 wall = work / "wall"
