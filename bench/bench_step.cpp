@@ -20,6 +20,7 @@
 #include <cstddef>
 
 #include "shoal/core/errors.hpp"
+#include "shoal/core/memory.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
@@ -206,4 +207,13 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, WCSPHTwoPhaseList<2, double>)->Name("PayOnly
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN with the allocator told to keep freed memory, as the drivers do (core/memory.hpp):
+// the ISPH step's timings then measure the step, not page faults.
+int main(int argc, char** argv) {
+    shoal::retain_freed_memory();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

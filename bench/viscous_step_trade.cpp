@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "shoal/core/memory.hpp"
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/rheology/bingham.hpp"
 #include "shoal/run.hpp"
@@ -56,6 +57,7 @@ void run_row(double cap, int across, double max_dt) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shoal::retain_freed_memory();
     const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
     std::printf("Bingham channel, ISPH (cubic), t = 1.5 s\n%-16s %6s %6s %9s %10s %9s %9s %12s\n", "viscous step", "cap", "across",
                 "steps", "wall_s", "speed_%", "width_%", "du(1.2-1.5)");

@@ -1,17 +1,21 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Catch2's runner with shoal's allocator setting (support/main.cpp), compiled once for every suite.
+add_library(shoal_test_main OBJECT support/main.cpp)
+target_link_libraries(shoal_test_main PRIVATE shoal::shoal Catch2::Catch2)
+
 # One test executable per library folder; ctest sees every Catch2 test case by name.
 function(shoal_add_test_suite name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
+  target_link_libraries(${name} PRIVATE shoal::shoal shoal_warnings Catch2::Catch2 shoal_test_main)
   # One OpenMP thread per test: ctest -j runs tests side by side, and oversubscribed OpenMP
   # threads that spin-wait slow everything down by an order of magnitude.
   # -w NoTests: a ctest entry whose name Catch cannot match (a ";" in a test name) fails instead of passing empty.
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
-shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp core/test_bad_input.cpp)
+shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core/test_errors.cpp core/test_bad_input.cpp core/test_memory.cpp)
 shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp neighbours/test_parallel_pairs.cpp)
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp)
@@ -31,7 +35,7 @@ else()
   message(WARNING "validation data not found in ${SHOAL_VALIDATION_DATA_DIR}: the dam-break comparison is left out")
 endif()
 add_executable(test_validation ${_validation_sources})
-target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2WithMain)
+target_link_libraries(test_validation PRIVATE shoal::shoal shoal_warnings Catch2::Catch2 shoal_test_main)
 target_compile_definitions(test_validation PRIVATE SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}")
 # The two largest test executables are unity builds: their files instantiate the same solver
 # compositions, which one translation unit compiles once (build time; each file keeps its helpers

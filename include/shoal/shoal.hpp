@@ -9,6 +9,7 @@
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
+#include "shoal/core/memory.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/core/particles.hpp"
 #include "shoal/core/vec.hpp"

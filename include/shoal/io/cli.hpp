@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "shoal/core/errors.hpp"
+#include "shoal/core/memory.hpp"
 
 namespace shoal {
 
@@ -171,8 +172,10 @@ inline std::vector<double> parse_number_list(std::string_view option, const std:
 /// input (`invalid_argument`, the run never started), 128 + the signal number for a run stopped
 /// by SIGINT or SIGTERM (`interrupted`, 130 or 143, as shells report it), 3 for a numerical
 /// failure or any other error; the message goes to stderr prefixed with the program name.
+/// It first calls `retain_freed_memory()` (core/memory.hpp): a driver runs one long simulation.
 template <class Body>
 int driver_main(const char* program, Body&& body) {
+    retain_freed_memory();
     try {
         return body();
     } catch (const invalid_argument& e) {
