@@ -35,17 +35,31 @@
 
 namespace shoal {
 
+/// \brief Storage that `assemble_csr` reuses from one call to the next (its per-thread entry
+/// buffers keep their capacity), so a solver that assembles every step neither reallocates nor
+/// copies them as they grow.
+template <class S>
+struct CsrScratch {
+    std::vector<std::vector<std::pair<int, S>>> buffer;
+    std::vector<int> count;
+    std::vector<std::size_t> first_row;
+};
+
 /// \brief Assembles the sparse matrix (CSR, row-major) from a row visitor, in parallel.
 ///
 /// One visit per row (a row of ConsistentLaplacian costs a two-ring neighbour sum): each thread
 /// takes a contiguous range of rows into its own buffer, and the buffers are copied into place in
 /// row order, so the matrix does not depend on the thread count.
 template <class S, class RowVisitor>
-void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A) {
-    std::vector<int> count(n + 1, 0);
+void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, CsrScratch<S>& scratch) {
+    auto& count = scratch.count;
+    count.assign(n + 1, 0);
     const int threads = max_threads();
-    std::vector<std::vector<std::pair<int, S>>> buffer(static_cast<std::size_t>(threads));
-    std::vector<std::size_t> first_row(static_cast<std::size_t>(threads) + 1, n);
+    auto& buffer = scratch.buffer;
+    buffer.resize(static_cast<std::size_t>(threads));
+    for (auto& entries : buffer) entries.clear();
+    auto& first_row = scratch.first_row;
+    first_row.assign(static_cast<std::size_t>(threads) + 1, n);
     SHOAL_OMP(parallel num_threads(threads))
     {
         int t = 0, used = 1;
@@ -86,6 +100,13 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
     }
 }
 
+/// \brief The same with storage of its own (for a one-off assembly).
+template <class S, class RowVisitor>
+void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A) {
+    CsrScratch<S> scratch;
+    assemble_csr<S>(n, std::forward<RowVisitor>(row), A, scratch);
+}
+
 /// \brief Pressure solver: assemble, then Eigen's BiCGSTAB with preconditioner `Precond`.
 /// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT), or
 ///                 AggregationAMG / SurfaceBlockAMG (pressure/multigrid.hpp)
@@ -123,10 +144,10 @@ struct EigenBiCGSTAB {
         SolveReport report;
         report.unknowns = n;
         if (n == 0) return report;
-        Eigen::SparseMatrix<S, Eigen::RowMajor, int> A;
-        assemble_csr<S>(n, row, A);
-        const Eigen::Matrix<S, Eigen::Dynamic, 1> guess = x;
         auto& cache = std::get<Factor<S>>(factors_);
+        auto& A = cache.matrix;
+        assemble_csr<S>(n, row, A, cache.assembly);
+        const Eigen::Matrix<S, Eigen::Dynamic, 1> guess = x;
         // Solves again from the guess with a factor of `A` built with (drop, fill); the report
         // counts the failed attempt's iterations too.
         auto retry = [&](double drop, int fill) {
@@ -153,11 +174,14 @@ struct EigenBiCGSTAB {
     }
 
 private:
-    // A cached preconditioner. Copying the policy (its options copied into another solver)
-    // copies the settings, not the factor: a copy starts without one.
+    // A cached preconditioner, and the matrix and assembly storage that each solve reuses.
+    // Copying the policy (its options copied into another solver) copies the settings, not the
+    // factor: a copy starts without one.
     template <class S>
     struct Factor {
         std::unique_ptr<Precond<S>> preconditioner;
+        Eigen::SparseMatrix<S, Eigen::RowMajor, int> matrix;
+        CsrScratch<S> assembly;
         std::size_t unknowns = 0;
         int uses = 0;
         bool ready = false;

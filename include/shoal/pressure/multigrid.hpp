@@ -65,10 +65,12 @@ public:
     int sweeps = 1;
     int max_levels = 12;
 
-    AggregationAMG& compute(const matrix_type& A) {
+    AggregationAMG& compute(const matrix_type& A) { return compute(matrix_type(A)); }
+    /// The same, taking the matrix over as the finest level's (no copy of it).
+    AggregationAMG& compute(matrix_type&& A) {
         levels_.clear();
         info_ = Eigen::Success;
-        matrix_type current = A;
+        matrix_type current = std::move(A);
         double theta = strength;
         for (int l = 0; l < max_levels; ++l) {
             Level level;
@@ -376,7 +378,7 @@ public:
         SHOAL_OMP(parallel sections num_threads(threads))
         {
             SHOAL_OMP(section)
-            amg_.compute(M);
+            amg_.compute(std::move(M));
             SHOAL_OMP(section)
             {
                 if (!block_.empty()) block_ok = lu_.compute(B);
@@ -390,9 +392,13 @@ public:
         if (direct_) return lu_.solve(r);
         vector_type z = amg_.solve(r);
         if (block_.empty()) return z;
-        const vector_type residual = r - A_ * z;
+        // The residual r - A z on the block's rows only (the rest is not used).
         vector_type local(static_cast<Eigen::Index>(block_.size()));
-        for (std::size_t k = 0; k < block_.size(); ++k) local[static_cast<Eigen::Index>(k)] = residual[block_[k]];
+        for (std::size_t k = 0; k < block_.size(); ++k) {
+            S product = 0;
+            for (typename matrix_type::InnerIterator it(A_, block_[k]); it; ++it) product += it.value() * z[it.col()];
+            local[static_cast<Eigen::Index>(k)] = r[block_[k]] - product;
+        }
         const vector_type correction = lu_.solve(local);
         for (std::size_t k = 0; k < block_.size(); ++k) z[block_[k]] += correction[static_cast<Eigen::Index>(k)];
         z += amg_.solve(r - A_ * z);
