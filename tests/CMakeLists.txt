@@ -3,7 +3,7 @@ include(Catch)
 
 # Catch2's runner with shoal's allocator setting (support/main.cpp), compiled once for every suite.
 add_library(shoal_test_main OBJECT support/main.cpp)
-target_link_libraries(shoal_test_main PRIVATE shoal::shoal Catch2::Catch2)
+target_link_libraries(shoal_test_main PRIVATE shoal::shoal shoal_warnings Catch2::Catch2)
 
 # One test executable per library folder; ctest sees every Catch2 test case by name.
 function(shoal_add_test_suite name)

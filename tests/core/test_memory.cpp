@@ -1,6 +1,6 @@
 // retain_freed_memory (core/memory.hpp): after it, a large block freed and allocated again is
-// served from memory the process already has, without page faults (Linux with glibc; elsewhere
-// the call reports that it has no effect).
+// served from memory the process already has, without page faults (Linux with glibc; elsewhere,
+// and under AddressSanitizer, the call reports that it has no effect).
 #include <catch2/catch.hpp>
 
 #include <cstddef>
@@ -10,13 +10,26 @@
 
 #include "shoal/core/memory.hpp"
 
+// AddressSanitizer replaces the allocator, and its mallopt changes nothing (it returns 0).
+#if defined(__SANITIZE_ADDRESS__)
+#define SHOAL_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SHOAL_TEST_ASAN 1
+#endif
+#endif
+
 #if defined(__GLIBC__) && defined(__linux__)
 #include <sys/resource.h>
 #endif
 
 namespace test_memory {
 
-#if defined(__GLIBC__) && defined(__linux__)
+#if defined(SHOAL_TEST_ASAN)
+TEST_CASE("retain_freed_memory: reports that it has no effect under AddressSanitizer's allocator", "[core][memory]") {
+    CHECK_FALSE(shoal::retain_freed_memory());
+}
+#elif defined(__GLIBC__) && defined(__linux__)
 namespace {
 long minor_faults() {
     rusage usage{};

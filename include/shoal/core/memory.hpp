@@ -14,7 +14,8 @@ namespace shoal {
 /// \brief Asks the C allocator to keep the memory a program frees, for its next allocations,
 /// instead of handing it back to the operating system. Call it once, at the start of `main`;
 /// the example drivers (`driver_main`) and the benchmarks do. Returns false where it has no
-/// effect (a C library other than glibc).
+/// effect: a C library other than glibc, or a sanitizer's allocator (AddressSanitizer's mallopt
+/// does nothing).
 ///
 /// Why: an ISPH step assembles its pressure system, builds a multigrid hierarchy and a sparse
 /// LU, and frees them again, tens of megabytes at 2e4 particles. With glibc's defaults the
