@@ -3,7 +3,6 @@
 /// \brief A process-wide allocator setting for long simulations: freed memory is kept for reuse.
 
 #include <climits>
-#include <cstddef>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -13,7 +12,7 @@ namespace shoal {
 
 /// \brief Asks the C allocator to keep the memory a program frees, for its next allocations,
 /// instead of handing it back to the operating system. Call it once, at the start of `main`;
-/// the example drivers (`driver_main`) and the benchmarks do. Returns false where it has no
+/// the example drivers (`driver_main`), the ISPH benchmarks and the test runner do. Returns false where it has no
 /// effect: a C library other than glibc, or a sanitizer's allocator (AddressSanitizer's mallopt
 /// does nothing).
 ///
