@@ -447,16 +447,39 @@ private:
         const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
 
         // Which fluid rows use the consistent operator: all of them, or (only_near_surface) the
-        // flagged particles and those with a flagged neighbour; the rest use Morris's.
+        // band seeds (flagged particles at or next to a truncated support, ConsistentLaplacian::
+        // band_divergence) and those with a seed in reach; the rest use Morris's.
         for (std::size_t i = 0; i < n; ++i) consistent_rows_[i] = 0;
         if constexpr (Laplacian::consistent) {
             const bool band_only = options_.laplacian.only_near_surface;
+            const auto band_limit = static_cast<Scalar>(options_.laplacian.band_divergence * Dim);
+            // truncated_: flagged with a truncated support; band_seed_: flagged and truncated or next to a truncated one.
+            truncated_.assign(n, 0);
+            band_seed_.assign(n, 0);
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                if (!is_fluid_[i] || !surface[i]) return;
+                Scalar divergence = 0;
+                if (band_limit > Scalar(0))
+                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
+                        divergence -= m[j] / rho_force_[j] * rij.dot(g);
+                    });
+                truncated_[i] = band_limit <= Scalar(0) || divergence < band_limit;
+            });
+            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                if (!is_fluid_[i] || !surface[i]) return;
+                bool seed = truncated_[i] != 0;
+                if (!seed)
+                    hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                        if (truncated_[j]) seed = true;
+                    });
+                band_seed_[i] = seed;
+            });
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 if (!is_fluid_[i]) return;
-                bool near = !band_only || surface[i] != 0;
+                bool near = !band_only || band_seed_[i] != 0;
                 if (!near)
                     hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
-                        if (surface[j]) near = true;
+                        if (band_seed_[j]) near = true;
                     });
                 consistent_rows_[i] = near;
             });
@@ -778,7 +801,7 @@ private:
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
-    std::vector<unsigned char> wall_released_, consistent_rows_, droplet_, wall_contact_;
+    std::vector<unsigned char> wall_released_, consistent_rows_, truncated_, band_seed_, droplet_, wall_contact_;
     std::size_t last_wall_contacts_ = 0;
     std::vector<std::size_t> droplet_cluster_;
     std::vector<std::uint32_t> neighbour_count_;

@@ -36,6 +36,16 @@ struct ConsistentLaplacian {
     /// Morris's operator fails); elsewhere Morris's compact rows, which see the odd-even pressure
     /// modes that the consistent operator does not (those grow in a still tank otherwise).
     bool only_near_surface = true;
+    /// With only_near_surface: the band of consistent rows grows from the flagged particles
+    /// whose support is truncated, where the position divergence
+    /// \f$ \nabla\cdot r_i = -\sum_j V_j\, r_{ij}\cdot\nabla_i W_{ij} \f$ (Dim in a full support)
+    /// is below band_divergence x Dim, and from the flagged particles in reach of those. A
+    /// density-ratio flag (rho*/rho0 < 0.98) also marks fluid that has expanded inside the bulk,
+    /// far from any surface, whose full support Morris's rows handle: in the dam break's splash
+    /// (dx = 0.02 m, t = 0.7-0.9 s) such flags spread the band over 87-94 % of the fluid rows and
+    /// the preconditioner's sparse LU over the whole matrix, against 16-26 % with the seeds
+    /// restricted to the surface (0.95). 0: every flagged particle seeds the band.
+    double band_divergence = 0.95;
     /// A fluid cluster of fewer than this many particles out of reach of other fluid and of the
     /// walls (a splash droplet) takes the ambient P = 0 instead of PPE rows: its consistent rows
     /// are empty (one particle) or singular or nearly so (two: G_i and G_j see only P_i + P_j; a
@@ -53,6 +63,7 @@ struct ConsistentLaplacian {
     int splash_neighbours = 2;
     void validate() const {
         require_in_range("laplacian morris_blend", morris_blend, 0.0, 1.0);
+        require_in_range("laplacian band_divergence", band_divergence, 0.0, 1.0);
         require_in_range("laplacian droplet_size", droplet_size, 0, 1000);
         require_in_range("laplacian splash_neighbours", splash_neighbours, -1, 1000);
     }
