@@ -294,6 +294,52 @@ TEST_CASE("ConsistentISPH: splash droplets take the ambient pressure and fall fr
     CHECK_THROWS_AS(plain.step(unguarded, dt), shoal::numerical_failure);
 }
 
+// ConsistentLaplacian::band_divergence: a block of water stretched by 2 % (density ratio 0.96, so
+// every particle is flagged) has a truncated support only along its top, and only there do the
+// consistent rows go; with band_divergence = 0 every flagged particle seeds the band, and the
+// band is the whole block.
+TEST_CASE("ConsistentISPH: density-ratio flags inside the bulk seed no consistent rows", "[isph][pressure]") {
+    using Solver = shoal::ConsistentISPH<2>;
+    const double dx = 0.02, stretch = 1.02, width = 20 * stretch * dx, depth = 30 * stretch * dx;
+    auto run = [&](double band_divergence) {
+        Solver::Options o;
+        o.sph.dx = dx;
+        o.laplacian.band_divergence = band_divergence;
+        const double mass = shoal::lattice_mass<shoal::QuinticSpline<2>>(dx, o.sph.h(), o.sph.rho0);
+        Solver::state_type state;
+        shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), stretch * dx, o.sph.rho0, 0, mass);
+        shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + 0.1), stretch * dx,
+                            shoal::wall_layers_for<shoal::QuinticSpline<2>>(o.sph.h_over_dx), o.sph.rho0, true, mass);
+        Solver solver(o);
+        solver.step(state, 1e-4);
+        const auto& p = state.particles;
+        const auto rows = solver.consistent_rows();
+        std::size_t fluid = 0, flagged = 0, consistent = 0;
+        double lowest = depth;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
+            ++fluid;
+            flagged += p[shoal::field::free_surface][i] != 0;
+            if (rows[i]) {
+                ++consistent;
+                lowest = std::min(lowest, p[shoal::field::position][i][1]);
+            }
+        }
+        std::printf("stretched block (%zu fluid, %zu flagged), band_divergence %.2f: %zu consistent rows, the lowest at "
+                    "%.1f dx below the top; PPE %d iterations, residual %.1e\n",
+                    fluid, flagged, band_divergence, consistent, (depth - lowest) / dx, solver.last_solve().iterations,
+                    solver.last_solve().residual);
+        CHECK(flagged == fluid);
+        CHECK(solver.last_solve().converged);
+        return std::tuple{fluid, consistent, (depth - lowest) / dx};
+    };
+    const auto [fluid, surface_band, band_depth] = run(Solver::Options{}.laplacian.band_divergence);
+    CHECK(surface_band < fluid / 3);
+    CHECK(band_depth < 12.0);  // truncated top layers (support 3.9 dx), seeds within 3.9 dx of them, rows within 3.9 dx of a seed
+    const auto [same_fluid, every_flag, unused] = run(0.0);
+    CHECK(every_flag == same_fluid);
+}
+
 // Splash particles (ConsistentLaplacian::splash_neighbours): a particle whose only neighbour links
 // it to the water. Above a still tank (quintic support 3.9 dx), B stands 3 dx above the top layer
 // (its neighbours: 5 top-layer particles and A) and A 3.5 dx above B (its one neighbour: B), so A

@@ -149,6 +149,9 @@ public:
     /// \brief The implicit viscous step's last solve (ImplicitMorrisViscosity only; empty otherwise).
     [[nodiscard]] const SolveReport& last_viscous_solve() const { return last_viscous_solve_; }
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return hood_.domain(); }
+    /// \brief Per particle, whether its pressure row in the last step was a consistent (two-ring)
+    /// row (ConsistentLaplacian; all 0 with MorrisLaplacian).
+    [[nodiscard]] std::span<const unsigned char> consistent_rows() const { return consistent_rows_; }
     /// \brief Fluid particles whose velocity the wall-contact policy changed in the last step.
     [[nodiscard]] std::size_t last_wall_contacts() const { return last_wall_contacts_; }
     /// \brief Told that particles were removed (an outflow bound, boundary/outflow.hpp; `new_index`

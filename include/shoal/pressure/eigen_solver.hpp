@@ -75,8 +75,10 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
             const std::size_t row_start = entries.size();
             row(k, [&](std::size_t col, S v) { entries.emplace_back(static_cast<int>(col), v); });
             // Eigen wants sorted column indices within a row (stable: equal columns keep their order).
-            std::stable_sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end(),
-                             [](const auto& a, const auto& b) { return a.first < b.first; });
+            // A row emitted in column order (ConsistentLaplacian's merged rows) is left as it is.
+            const auto first = entries.begin() + static_cast<std::ptrdiff_t>(row_start);
+            auto by_column = [](const auto& a, const auto& b) { return a.first < b.first; };
+            if (!std::is_sorted(first, entries.end(), by_column)) std::stable_sort(first, entries.end(), by_column);
             count[k + 1] = static_cast<int>(entries.size() - row_start);
         }
     }
