@@ -49,6 +49,7 @@ int simulate(const Options& opt) {
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;
     if constexpr (requires { so.wall_contact.pair_clearance; }) so.wall_contact.pair_clearance = opt.pair_clearance;
+    if constexpr (requires { so.laplacian.band_divergence; }) so.laplacian.band_divergence = opt.band_divergence;
     if constexpr (requires { so.scheme; }) so.scheme = opt.wcsph_scheme == "verlet" ? Solver::Scheme::verlet : Solver::Scheme::symplectic;
     typename Solver::state_type state;
     // Open top: fluid thrown out over a wall is removed (summary: removed=N); with --closed-top a

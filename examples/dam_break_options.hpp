@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <shoal/io/cli.hpp>
+#include <shoal/pressure/laplacian.hpp>
 #include <shoal/scenes/dam_break.hpp>
 
 #include "run_control_options.hpp"
@@ -27,6 +28,7 @@ struct Options : examples::RunControl {
     double wall_clearance = 0.5;  // ConsistentISPH's wall contact (boundary/wall_contact.hpp), in dx
     double shifting = 0.0;        // ConsistentISPH's Fickian shifting coefficient A (0: none)
     double pair_clearance = 0.5;  // ConsistentISPH's fluid-fluid collision distance, in dx (0: none)
+    double band_divergence = shoal::ConsistentLaplacian{}.band_divergence;  // where the consistent rows' band starts
     std::optional<double> cfl;    // the Courant number; absent: cfl_for(solver)
 };
 
@@ -72,6 +74,10 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .number("pair-clearance", opt.pair_clearance,
                 "ISPH (consistent operator): two fluid particles closer than this many dx lose their approach velocity "
                 "(momentum-conserving collision; keeps the splash from clumping; 0: off)",
+                0.0, 1.0)
+        .number("band-divergence", opt.band_divergence,
+                "ISPH (consistent operator): the two-ring PPE rows grow from flagged particles whose position divergence is below "
+                "this x the dimension, and those in reach of one (0: from every flagged particle; docs/isph_status.md, session 21)",
                 0.0, 1.0)
         .number("shifting", opt.shifting,
                 "ISPH (consistent operator): Fickian shifting coefficient A (Lind et al. 2012; 0: none). Experimental: it keeps particles "
