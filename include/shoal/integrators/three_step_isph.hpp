@@ -459,24 +459,26 @@ private:
             // truncated_: flagged with a truncated support; band_seed_: flagged and truncated or next to a truncated one.
             truncated_.assign(n, 0);
             band_seed_.assign(n, 0);
-            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-                if (!is_fluid_[i] || !surface[i]) return;
-                Scalar divergence = 0;
-                if (band_limit > Scalar(0))
-                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
-                        divergence -= m[j] / rho_force_[j] * rij.dot(g);
-                    });
-                truncated_[i] = band_limit <= Scalar(0) || divergence < band_limit;
-            });
-            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-                if (!is_fluid_[i] || !surface[i]) return;
-                bool seed = truncated_[i] != 0;
-                if (!seed)
-                    hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
-                        if (truncated_[j]) seed = true;
-                    });
-                band_seed_[i] = seed;
-            });
+            if (band_only) {
+                Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                    if (!is_fluid_[i] || !surface[i]) return;
+                    Scalar divergence = 0;
+                    if (band_limit > Scalar(0))
+                        hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
+                            divergence -= m[j] / rho_force_[j] * rij.dot(g);
+                        });
+                    truncated_[i] = band_limit <= Scalar(0) || divergence < band_limit;
+                });
+                Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+                    if (!is_fluid_[i] || !surface[i]) return;
+                    bool seed = truncated_[i] != 0;
+                    if (!seed)
+                        hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                            if (truncated_[j]) seed = true;
+                        });
+                    band_seed_[i] = seed;
+                });
+            }
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 if (!is_fluid_[i]) return;
                 bool near = !band_only || band_seed_[i] != 0;

@@ -38,8 +38,9 @@ struct ConsistentLaplacian {
     bool only_near_surface = true;
     /// With only_near_surface: the band of consistent rows grows from the flagged particles
     /// whose support is truncated, where the position divergence
-    /// \f$ \nabla\cdot r_i = -\sum_j V_j\, r_{ij}\cdot\nabla_i W_{ij} \f$ (Dim in a full support)
-    /// is below band_divergence x Dim, and from the flagged particles in reach of those. A
+    /// \f$ \nabla\cdot r_i = -\sum_j V_j\, r_{ij}\cdot\nabla_i W_{ij} \f$ (Dim in a full support; Lee et al.
+    /// 2008, J. Comput. Phys. 227, as `PositionDivergenceSurface`) is below band_divergence x Dim,
+    /// and from the flagged particles in reach of those. A
     /// density-ratio flag (rho*/rho0 < 0.98) also marks fluid that has expanded inside the bulk,
     /// far from any surface, whose full support Morris's rows handle: in the dam break's splash
     /// (dx = 0.02 m, t = 0.7-0.9 s) such flags spread the band over 87-94 % of the fluid rows and
