@@ -160,15 +160,16 @@ public:
         });
     }
 
-    /// \brief Divergence of position \f$ \nabla\cdot r_i = -\sum_j (m_j/\rho_j)\, r_{ij}\cdot\nabla_i W_{ij} \f$.
+    /// \brief Divergence of position \f$ \nabla\cdot r_i = -\sum_j (m_j/\rho_j)\, r_{ij}\cdot\nabla_i W_{ij} \f$
+    /// (Dim in a full support) at particle i.
+    [[nodiscard]] Scalar position_divergence_at(std::span<const Scalar> mass, std::span<const Scalar> rho, std::size_t i) const {
+        Scalar sum = 0;
+        for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) { sum -= mass[j] / rho[j] * rij.dot(g); });
+        return sum;
+    }
+    /// \brief The same at every particle.
     void position_divergence(std::span<const Scalar> mass, std::span<const Scalar> rho, std::span<Scalar> out) const {
-        parallel_for(out.size(), [&](std::size_t i) {
-            Scalar sum = 0;
-            for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
-                sum -= mass[j] / rho[j] * rij.dot(g);
-            });
-            out[i] = sum;
-        });
+        parallel_for(out.size(), [&](std::size_t i) { out[i] = position_divergence_at(mass, rho, i); });
     }
 
 private:

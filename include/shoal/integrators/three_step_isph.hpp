@@ -460,14 +460,10 @@ private:
             truncated_.assign(n, 0);
             band_seed_.assign(n, 0);
             if (band_only) {
+                const std::span<const Scalar> rho_star(rho_force_);
                 Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                     if (!is_fluid_[i] || !surface[i]) return;
-                    Scalar divergence = 0;
-                    if (band_limit > Scalar(0))
-                        hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) {
-                            divergence -= m[j] / rho_force_[j] * rij.dot(g);
-                        });
-                    truncated_[i] = band_limit <= Scalar(0) || divergence < band_limit;
+                    truncated_[i] = band_limit <= Scalar(0) || hood_.position_divergence_at(m, rho_star, i) < band_limit;
                 });
                 Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                     if (!is_fluid_[i] || !surface[i]) return;
