@@ -1,5 +1,5 @@
 // The multigrid preconditioners of the pressure solve (pressure/multigrid.hpp): smoothed
-// aggregation on a Poisson matrix, and SurfaceBlockAMG on a matrix with a band of non-Z rows,
+// aggregation on a Poisson matrix, and SurfaceBlockAMG / SurfaceRowsAMG on a matrix with a band of non-Z rows,
 // each as the preconditioner of BiCGSTAB to a relative residual of 1e-8.
 #include <catch2/catch.hpp>
 
@@ -91,6 +91,25 @@ TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiC
     CHECK(report.converged);
     CHECK(report.residual <= 1e-7);
     CHECK(report.iterations <= 10);
+}
+
+// SurfaceRowsAMG (the 3D default) factorises the band's rows alone: a smaller block, and the
+// coupling to the rows below it left to the multigrid passes around the block solve.
+TEST_CASE("SurfaceRowsAMG: the block is the non-Z rows alone and BiCGSTAB still converges", "[pressure][amg]") {
+    const int m = 80, band = 6;
+    const Matrix A = poisson(m, band);
+    shoal::SurfaceRowsAMG<double> preconditioner;
+    preconditioner.compute(A);
+    const auto report = solve<shoal::SurfaceRowsAMG>(A);
+    const auto with_neighbours = solve<shoal::SurfaceBlockAMG>(A);
+    std::printf("Poisson %d x %d with %d wide rows: rows-only block %zu unknowns (expected %d), %d iterations (tol 15); "
+                "with the neighbours %d iterations\n",
+                m, m, band, preconditioner.block_size(), band * m, report.iterations, with_neighbours.iterations);
+    CHECK(preconditioner.info() == Eigen::Success);
+    CHECK(preconditioner.block_size() == static_cast<std::size_t>(band * m));
+    CHECK(report.converged);
+    CHECK(report.residual <= 1e-7);
+    CHECK(report.iterations <= 15);
 }
 
 // At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own

@@ -1,6 +1,7 @@
 // Hydrostatic tank (2D, 40 particles deep): after settling, pressure against rho g (H - y)
 // within 2 % of rho g H away from the surface, maximum speed below 1e-3 sqrt(g H), and no
-// fluid particle inside a wall; for WCSPH and for ISPH (the ConsistentISPH composition).
+// fluid particle inside a wall; for WCSPH and for ISPH (the ConsistentISPH composition). Also a
+// coarse 3D ISPH tank (8 deep).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -16,7 +17,6 @@
 namespace test_hydrostatic {
 
 namespace {
-using V = shoal::Vec<double, 2>;
 
 struct HydrostaticErrors {
     double pressure;      // max |P - rho g (H - y)| / (rho g H), deeper than 0.1 H, at t_end
@@ -25,18 +25,25 @@ struct HydrostaticErrors {
     double penetration;   // how far the deepest fluid particle is inside a wall (<= 0: none), m
 };
 
+// A tank `width` wide (in 3D `width` x `width`) and `depth` deep, gravity along the last axis.
 // `fixed_dt` <= 0: adaptive. ISPH masses come from the lattice (lattice_mass), so that the
 // interior summation density is rho0 exactly; WCSPH keeps rho0 dx^2.
 template <class Solver>
 HydrostaticErrors settle(typename Solver::Options o, double width, double depth, double t_end, double fixed_dt = 0) {
+    constexpr int D = Solver::dim;
+    using V = shoal::Vec<double, D>;
     typename Solver::state_type state;
     const double dx = o.sph.dx;
     using K = typename Solver::kernel_type;
     constexpr bool incompressible = !requires(Solver& s, typename Solver::state_type& st) { s.set_hydrostatic(st, 1.0); };
     const double mass = incompressible ? shoal::lattice_mass<K>(dx, o.sph.h(), o.sph.rho0) : 0.0;
     const int layers = shoal::wall_layers_for<K>(o.sph.h_over_dx);  // 3 for the cubic spline, 4 for the quintic
-    shoal::add_fluid_block(state.particles, V(0, 0), V(width, depth), dx, o.sph.rho0, 0, mass);
-    shoal::add_wall_box(state.particles, V(0, 0), V(width, depth + 0.1), dx, layers, o.sph.rho0, true, mass);
+    const V origin = V::Zero();
+    V fluid_top = V::Constant(width), wall_top = V::Constant(width);
+    fluid_top[D - 1] = depth;
+    wall_top[D - 1] = depth + 0.1;
+    shoal::add_fluid_block(state.particles, origin, fluid_top, dx, o.sph.rho0, 0, mass);
+    shoal::add_wall_box(state.particles, origin, wall_top, dx, layers, o.sph.rho0, true, mass);
     Solver solver(o);
     if constexpr (!incompressible) solver.set_hydrostatic(state, depth);
     const double g = 9.81, rho0 = o.sph.rho0;
@@ -61,9 +68,11 @@ HydrostaticErrors settle(typename Solver::Options o, double width, double depth,
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
         const V x = p[shoal::field::position][i];
-        e.penetration = std::max({e.penetration, -x[0], x[0] - width, -x[1]});
-        if (depth - x[1] < 0.1 * depth) continue;
-        e.pressure = std::max(e.pressure, std::abs(p[shoal::field::pressure][i] - rho0 * g * (depth - x[1])) / (rho0 * g * depth));
+        for (int d = 0; d < D; ++d) e.penetration = std::max(e.penetration, -x[d]);
+        for (int d = 0; d + 1 < D; ++d) e.penetration = std::max(e.penetration, x[d] - width);
+        const double below_surface = depth - x[D - 1];
+        if (below_surface < 0.1 * depth) continue;
+        e.pressure = std::max(e.pressure, std::abs(p[shoal::field::pressure][i] - rho0 * g * below_surface) / (rho0 * g * depth));
     }
     return e;
 }
@@ -154,6 +163,28 @@ TEST_CASE("ISPH hydrostatic tank: pressure is rho g (H - y), the tank stays stil
     CHECK(e.pressure < 0.02);
     CHECK(e.late_speed < 1e-3);
     CHECK(e.penetration <= 0.0);
+}
+
+// ISPH in 3D (the same composition; its pressure preconditioner is SurfaceRowsAMG). The 2D tank's
+// 40-deep resolution is out of reach in 3D in a test (64,000 fluid particles), so this is a
+// coarse tank, 0.2 m x 0.2 m x 0.2 m at dx = 0.025 m (8 deep, 512 fluid particles), fixed
+// dt = 2e-3 s, 0.5 s, checked with bounds for that resolution: pressure within 5 % of rho g H
+// and late speed below 2e-2 sqrt(gH). The same tank in 2D is run and printed next to it (session
+// 22: 2.3 % and 4.2e-3 in 2D, 2.6 % and 1.0e-2 in 3D: the 3D tank moves 2.5x faster).
+TEST_CASE("ISPH hydrostatic tank in 3D: pressure is rho g (H - z) within 5 % at 8 deep and no particle enters a wall",
+          "[validation][isph][3d]") {
+    shoal::ConsistentISPH<2>::Options o2;
+    shoal::ConsistentISPH<3>::Options o3;
+    o2.sph.dx = o3.sph.dx = 0.025;
+    const double size = 0.2, t_end = 0.5, dt = 2e-3;
+    const auto e2 = settle<shoal::ConsistentISPH<2>>(o2, size, size, t_end, dt);
+    const auto e3 = settle<shoal::ConsistentISPH<3>>(o3, size, size, t_end, dt);
+    std::printf("ISPH hydrostatic, 8 deep, dt = %g s, t = %.1f s: 3D max pressure error %.3e rho g H (tol 5e-2; 2D %.3e), "
+                "late speed %.3e sqrt(gH) (tol 2e-2; 2D %.3e), deepest wall penetration %.3e m (tol 0; 2D %.3e)\n",
+                dt, t_end, e3.pressure, e2.pressure, e3.late_speed, e2.late_speed, e3.penetration, e2.penetration);
+    CHECK(e3.pressure < 0.05);
+    CHECK(e3.late_speed < 2e-2);
+    CHECK(e3.penetration <= 0.0);
 }
 
 }  // namespace test_hydrostatic

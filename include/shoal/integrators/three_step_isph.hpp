@@ -829,14 +829,16 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
 /// (the paper's stress divergence leaves odd-even velocity modes undamped). The pressure system is
 /// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
-/// by default (`PressureSolver`). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
+/// by default (`PressureSolver`; in 3D `SurfaceRowsAMG`, whose exact block leaves the rows'
+/// neighbours out). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
 /// out of the wall particles: without it, a dam break's run-up ends inside the far wall's first
 /// particle layer and the pressure rows there lose their consistency (docs/isph_status.md).
 /// `Shifting`: NoShifting by default (every validation figure); FickianShifting is experimental
 /// (on the dam break it stops the splash clumping but lets the fluid expand; what the dam break
 /// at dx = 0.01 m uses instead is `WallCollision::pair_clearance`; docs/isph_status.md, session 18).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
-          class Viscous = MorrisViscosity, class PressureSolver = EigenBiCGSTAB<SurfaceBlockAMG>,
+          class Viscous = MorrisViscosity,
+          class PressureSolver = std::conditional_t<Dim == 3, EigenBiCGSTAB<SurfaceRowsAMG>, EigenBiCGSTAB<SurfaceBlockAMG>>,
           class WallContact = WallCollision, class Shifting = NoShifting>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, PressureSolver, Viscous,
                                      StabilisedSource, ConsistentSurface<Rheology>, Shifting, ConsistentLaplacian, WallContact>;

@@ -308,15 +308,26 @@ private:
 };
 
 /// \brief AMG on the Z-matrix part, sparse LU on the block of non-Z rows (see the file comment).
-template <class S>
-class SurfaceBlockAMG {
+/// \tparam WithNeighbours  true: the block is the non-Z rows and every unknown they reach
+///                         (`SurfaceBlockAMG`); false: the non-Z rows alone (`SurfaceRowsAMG`).
+///
+/// The neighbours put the coupling between the band and the rest into the exact solve, at the
+/// price of a block 2.2-2.5x larger in 2D and 3.0-3.3x in 3D, where a sparse LU's fill grows
+/// faster with the block (nested-dissection separators: n^(1/2) unknowns in 2D, n^(2/3) in 3D).
+/// Measured (ConsistentISPH, cubic spline, 2 threads): the 2D dam break at dx = 0.02 m, 1 s, takes
+/// 27.8 s and 4.1 BiCGSTAB iterations per step with the neighbours, 31.8 s and 7.3 without; a 3D
+/// column (24 x 24 x 48 particles, 91,260 with the walls) 3.6 s per step and 6 iterations with,
+/// 1.8 s and 8 without. ConsistentISPH therefore uses `SurfaceBlockAMG` in 2D, `SurfaceRowsAMG` in 3D.
+template <class S, bool WithNeighbours>
+class BasicSurfaceBlockAMG {
 public:
     using matrix_type = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
     using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 
-    SurfaceBlockAMG& compute(const matrix_type& A) {
+    BasicSurfaceBlockAMG& compute(const matrix_type& A) {
         const auto n = static_cast<int>(A.rows());
-        // The block: the non-Z rows (a positive off-diagonal) and every unknown their rows reach.
+        // The block: the non-Z rows (a positive off-diagonal) and, WithNeighbours, every unknown
+        // their rows reach.
         std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
         for (int i = 0; i < n; ++i) {
             bool diagonal = false, positive = false;
@@ -327,9 +338,10 @@ public:
             in_block[static_cast<std::size_t>(i)] = diagonal && positive;
         }
         std::vector<unsigned char> member = in_block;
-        for (int i = 0; i < n; ++i)
-            if (in_block[static_cast<std::size_t>(i)])
-                for (typename matrix_type::InnerIterator it(A, i); it; ++it) member[static_cast<std::size_t>(it.col())] = 1;
+        if constexpr (WithNeighbours)
+            for (int i = 0; i < n; ++i)
+                if (in_block[static_cast<std::size_t>(i)])
+                    for (typename matrix_type::InnerIterator it(A, i); it; ++it) member[static_cast<std::size_t>(it.col())] = 1;
         // A system no larger than the multigrid's coarsest level (a small tank), or one whose
         // block is every unknown (a splash, a thin layer): its sparse LU is the preconditioner,
         // exact, and cheaper than the dense LU that multigrid would take of the whole surrogate
@@ -415,5 +427,12 @@ private:
     bool direct_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
+
+/// The block: the non-Z rows and every unknown they reach (the 2D default; see above).
+template <class S>
+using SurfaceBlockAMG = BasicSurfaceBlockAMG<S, true>;
+/// The block: the non-Z rows alone (the 3D default; see above).
+template <class S>
+using SurfaceRowsAMG = BasicSurfaceBlockAMG<S, false>;
 
 }  // namespace shoal
