@@ -324,6 +324,17 @@ public:
     using matrix_type = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
     using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 
+    /// In the multigrid's surrogate, a non-Z row's negative off-diagonals smaller than this
+    /// fraction of the row's largest off-diagonal are lumped onto its diagonal too, as smoothed
+    /// aggregation lumps weak connections (Vanek, Mandel & Brezina 1996, the filtered matrix).
+    /// A two-ring row's many small far entries otherwise widen the prolongator and the coarse
+    /// operators; the exact block solves those rows anyway. Measured (ConsistentISPH, one
+    /// thread, per step; 0 lumps the positive entries only): a 3D column at 16 across, quintic,
+    /// 4.5 s at 0, 2.5 s at 0.02, 2.3 s at 0.05, the same 9 BiCGSTAB iterations; at 0.1 143
+    /// iterations. 24 across, cubic: 1.77 / 1.29 / 1.22 s, 8 iterations. The 2D dam-break
+    /// column (a/dx = 100, quintic): 163-164 ms at 0, 159-160 ms at 0.02, 3.75 iterations both.
+    double surrogate_drop = 0.02;
+
     BasicSurfaceBlockAMG& compute(const matrix_type& A) {
         const auto n = static_cast<int>(A.rows());
         // The block: the non-Z rows (a positive off-diagonal) and, WithNeighbours, every unknown
@@ -353,16 +364,20 @@ public:
             return *this;
         }
         A_ = A;
-        // The surrogate M: each block row's positive off-diagonals lumped onto its diagonal.
+        // The surrogate M: each block row's positive off-diagonals, and those smaller than
+        // surrogate_drop x its largest, lumped onto its diagonal.
         matrix_type M = A;
         for (int i = 0; i < n; ++i) {
             if (!in_block[static_cast<std::size_t>(i)]) continue;
-            S lumped = 0;
+            S lumped = 0, largest = 0;
             S* diagonal = nullptr;
+            for (typename matrix_type::InnerIterator it(M, i); it; ++it)
+                if (it.col() != i) largest = std::max(largest, std::abs(it.value()));
+            const S weak = static_cast<S>(surrogate_drop) * largest;
             for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
                 if (it.col() == i)
                     diagonal = &it.valueRef();
-                else if (it.value() > S(0)) {
+                else if (it.value() > S(0) || -it.value() < weak) {
                     lumped += it.value();
                     it.valueRef() = S(0);
                 }
