@@ -102,14 +102,14 @@ TEST_CASE("SurfaceRowsAMG: the block is the non-Z rows alone and BiCGSTAB still 
     preconditioner.compute(A);
     const auto report = solve<shoal::SurfaceRowsAMG>(A);
     const auto with_neighbours = solve<shoal::SurfaceBlockAMG>(A);
-    std::printf("Poisson %d x %d with %d wide rows: rows-only block %zu unknowns (expected %d), %d iterations (tol 15); "
+    std::printf("Poisson %d x %d with %d wide rows: rows-only block %zu unknowns (expected %d), %d iterations (tol 10); "
                 "with the neighbours %d iterations\n",
                 m, m, band, preconditioner.block_size(), band * m, report.iterations, with_neighbours.iterations);
     CHECK(preconditioner.info() == Eigen::Success);
     CHECK(preconditioner.block_size() == static_cast<std::size_t>(band * m));
     CHECK(report.converged);
     CHECK(report.residual <= 1e-7);
-    CHECK(report.iterations <= 15);
+    CHECK(report.iterations <= 10);
 }
 
 // At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own

@@ -314,10 +314,11 @@ private:
 /// The neighbours put the coupling between the band and the rest into the exact solve, at the
 /// price of a block 2.2-2.5x larger in 2D and 3.0-3.3x in 3D, where a sparse LU's fill grows
 /// faster with the block (nested-dissection separators: n^(1/2) unknowns in 2D, n^(2/3) in 3D).
-/// Measured (ConsistentISPH, cubic spline, 2 threads): the 2D dam break at dx = 0.02 m, 1 s, takes
-/// 27.8 s and 4.1 BiCGSTAB iterations per step with the neighbours, 31.8 s and 7.3 without; a 3D
-/// column (24 x 24 x 48 particles, 91,260 with the walls) 3.6 s per step and 6 iterations with,
-/// 1.8 s and 8 without. ConsistentISPH therefore uses `SurfaceBlockAMG` in 2D, `SurfaceRowsAMG` in 3D.
+/// Measured (ConsistentISPH, cubic spline, surrogate_drop 0): the 2D dam break at dx = 0.02 m, 1 s,
+/// 2 threads, takes 27.8 s and 4.1 BiCGSTAB iterations per step with the neighbours, 31.8 s and 7.3
+/// without; a 3D column (24 x 24 x 48 particles, 91,260 with the walls), one thread, 3.6 s per step
+/// and 6 iterations with, 1.8 s and 8 without. ConsistentISPH therefore uses `SurfaceBlockAMG` in
+/// 2D, `SurfaceRowsAMG` in 3D (docs/isph_status.md, session 22).
 template <class S, bool WithNeighbours>
 class BasicSurfaceBlockAMG {
 public:
