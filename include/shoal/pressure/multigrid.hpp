@@ -334,7 +334,10 @@ public:
     /// 4.5 s at 0, 2.5 s at 0.02, 2.3 s at 0.05, the same 9 BiCGSTAB iterations; at 0.1 143
     /// iterations. 24 across, cubic: 1.77 / 1.29 / 1.22 s, 8 iterations. The 2D dam-break
     /// column (a/dx = 100, quintic): 163-164 ms at 0, 159-160 ms at 0.02, 3.75 iterations both.
-    double surrogate_drop = 0.02;
+    /// Default 0.02 in 3D (`SurfaceRowsAMG`) and 0 in 2D (`SurfaceBlockAMG`): in 2D it saved
+    /// nothing measurable, and with 0.02 the dam break at dx = 0.01 m (cubic) stopped at
+    /// t = 0.42 s with a density blow-up at a particle near the floor, a second that 0 runs through.
+    double surrogate_drop = WithNeighbours ? 0.0 : 0.02;
 
     BasicSurfaceBlockAMG& compute(const matrix_type& A) {
         const auto n = static_cast<int>(A.rows());
