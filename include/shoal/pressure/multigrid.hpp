@@ -28,6 +28,9 @@
 /// Where the fluid is a thin layer or a splash nearly every row is a two-ring row, the block is
 /// the whole matrix and this is a sparse LU of it (dam break after the wall impact;
 /// docs/benchmarks.md, "Time to solution"); the multigrid set-up is then skipped.
+///
+/// `SurfaceRowsAMG`: the same with the non-Z rows alone in the block, and their weak entries
+/// lumped in the surrogate; ConsistentISPH's choice in 3D (see `BasicSurfaceBlockAMG`).
 
 #include <Eigen/Dense>
 #include <Eigen/OrderingMethods>
