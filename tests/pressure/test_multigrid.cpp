@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "shoal/pressure/eigen_solver.hpp"
@@ -76,18 +77,26 @@ TEST_CASE("AggregationAMG: BiCGSTAB on the 2D Poisson matrix converges in a few 
     }
 }
 
-TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiCGSTAB still converges fast", "[pressure][amg]") {
-    const int m = 80, band = 6;
-    const Matrix A = poisson(m, band);
-    shoal::SurfaceBlockAMG<double> preconditioner;
+// The 80 x 80 Poisson matrix with a band of 6 wide rows, preconditioned by `Precond`: its block
+// size, and the BiCGSTAB report to 1e-8.
+constexpr int band_grid = 80, band_rows = 6;
+template <template <class> class Precond>
+std::pair<std::size_t, shoal::SolveReport> banded_solve() {
+    const Matrix A = poisson(band_grid, band_rows);
+    Precond<double> preconditioner;
     preconditioner.compute(A);
-    const auto report = solve<shoal::SurfaceBlockAMG>(A);
-    const auto amg_only = solve<shoal::AggregationAMG>(A);
+    REQUIRE(preconditioner.info() == Eigen::Success);
+    return {preconditioner.block_size(), solve<Precond>(A)};
+}
+
+TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiCGSTAB still converges fast", "[pressure][amg]") {
+    const auto [block, report] = banded_solve<shoal::SurfaceBlockAMG>();
+    const auto amg_only = solve<shoal::AggregationAMG>(poisson(band_grid, band_rows));
     std::printf("Poisson %d x %d with %d wide rows: block %zu unknowns (expected %d), %d iterations (tol 10); AMG alone %d "
                 "iterations, converged %d\n",
-                m, m, band, preconditioner.block_size(), (band + 2) * m, report.iterations, amg_only.iterations, amg_only.converged);
-    CHECK(preconditioner.info() == Eigen::Success);
-    CHECK(preconditioner.block_size() == static_cast<std::size_t>((band + 2) * m));  // the band and the two rows its stencil reaches
+                band_grid, band_grid, band_rows, block, (band_rows + 2) * band_grid, report.iterations, amg_only.iterations,
+                amg_only.converged);
+    CHECK(block == static_cast<std::size_t>((band_rows + 2) * band_grid));  // the band and the two rows its stencil reaches
     CHECK(report.converged);
     CHECK(report.residual <= 1e-7);
     CHECK(report.iterations <= 10);
@@ -96,17 +105,10 @@ TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiC
 // SurfaceRowsAMG (the 3D default) factorises the band's rows alone: a smaller block, and the
 // coupling to the rows below it left to the multigrid passes around the block solve.
 TEST_CASE("SurfaceRowsAMG: the block is the non-Z rows alone and BiCGSTAB still converges", "[pressure][amg]") {
-    const int m = 80, band = 6;
-    const Matrix A = poisson(m, band);
-    shoal::SurfaceRowsAMG<double> preconditioner;
-    preconditioner.compute(A);
-    const auto report = solve<shoal::SurfaceRowsAMG>(A);
-    const auto with_neighbours = solve<shoal::SurfaceBlockAMG>(A);
-    std::printf("Poisson %d x %d with %d wide rows: rows-only block %zu unknowns (expected %d), %d iterations (tol 10); "
-                "with the neighbours %d iterations\n",
-                m, m, band, preconditioner.block_size(), band * m, report.iterations, with_neighbours.iterations);
-    CHECK(preconditioner.info() == Eigen::Success);
-    CHECK(preconditioner.block_size() == static_cast<std::size_t>(band * m));
+    const auto [block, report] = banded_solve<shoal::SurfaceRowsAMG>();
+    std::printf("Poisson %d x %d with %d wide rows: rows-only block %zu unknowns (expected %d), %d iterations (tol 10)\n", band_grid,
+                band_grid, band_rows, block, band_rows * band_grid, report.iterations);
+    CHECK(block == static_cast<std::size_t>(band_rows * band_grid));
     CHECK(report.converged);
     CHECK(report.residual <= 1e-7);
     CHECK(report.iterations <= 10);

@@ -378,8 +378,9 @@ public:
             if (!in_block[static_cast<std::size_t>(i)]) continue;
             S lumped = 0, largest = 0;
             S* diagonal = nullptr;
-            for (typename matrix_type::InnerIterator it(M, i); it; ++it)
-                if (it.col() != i) largest = std::max(largest, std::abs(it.value()));
+            if (surrogate_drop > 0)
+                for (typename matrix_type::InnerIterator it(M, i); it; ++it)
+                    if (it.col() != i) largest = std::max(largest, std::abs(it.value()));
             const S weak = static_cast<S>(surrogate_drop) * largest;
             for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
                 if (it.col() == i)
