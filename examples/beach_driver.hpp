@@ -91,6 +91,7 @@ void configure(typename Solver::Options& o, const Options& opt) {
         o.alpha = opt.alpha;
     }
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
+    if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
 }
 
 template <class Solver>

@@ -46,6 +46,7 @@ int simulate(const Options& opt) {
     shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
     so.cfl = cfl_for(opt);
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
+    if constexpr (requires { so.pressure.hierarchy_reuse; }) so.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;
     if constexpr (requires { so.wall_contact.pair_clearance; }) so.wall_contact.pair_clearance = opt.pair_clearance;

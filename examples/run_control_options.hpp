@@ -5,21 +5,27 @@
 #include <string>
 
 #include <shoal/io/cli.hpp>
+#include <shoal/pressure/eigen_solver.hpp>
 
 namespace examples {
 
 struct RunControl {
     int threads = 0;              // OpenMP threads (0: all)
     int ppe_refactor_every = 1;   // ISPH: pressure solves one preconditioner set-up serves
+    int ppe_hierarchy_reuse = shoal::EigenBiCGSTAB<>{}.hierarchy_reuse;  // ISPH: set-ups one multigrid hierarchy serves
     double checkpoint_every = 0;  // simulated s between checkpoints (0: only on SIGINT/SIGTERM)
     std::string restart;          // checkpoint to continue from (empty: a fresh start)
 };
 
-// Adds --threads, --ppe-refactor-every, --checkpoint-every (at most `longest_run` s) and --restart.
+// Adds --threads, --ppe-refactor-every, --ppe-hierarchy-reuse, --checkpoint-every (at most `longest_run` s) and --restart.
 inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunControl& rc, double longest_run) {
     return cli.integer("threads", rc.threads, "OpenMP threads (0: all)", 0, 1024)
         .integer("ppe-refactor-every", rc.ppe_refactor_every,
                  "ISPH: pressure solves one preconditioner set-up serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
+        .integer("ppe-hierarchy-reuse", rc.ppe_hierarchy_reuse,
+                 "ISPH: pressure set-ups one multigrid hierarchy serves (1: a new one every step; above 1 a restart agrees with "
+                 "the uninterrupted run to the solver's tolerance, not bit for bit)",
+                 1, 1000)
         .number("checkpoint-every", rc.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)",
                 0.0, longest_run)
         .text("restart", rc.restart, "continue from this checkpoint (give the same options as the run that wrote it)");

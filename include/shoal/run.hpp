@@ -192,7 +192,8 @@ private:
 };
 
 /// \brief Advances `state` to `options.t_end`. `on_output(state)` is called for the initial
-/// state, at every multiple of `output_every` (the step is shortened to land on it) and at the end.
+/// state, at every multiple of `output_every` (the steps before it are shortened to land on it,
+/// without a sliver of a step) and at the end.
 /// On a domain with outflow axes, the fluid particles a step carries beyond their bounds are
 /// removed after it (boundary/outflow.hpp), before outputs and checkpoints see the state.
 template <class Solver, class OnOutput>
@@ -224,8 +225,16 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
     const std::size_t first_step = state.step;
     while (state.time < options.t_end - eps) {
         double dt = choose_time_step(options.time_step, solver.limits(state));
+        // Land on the next output time without a sliver of a step: a step that would stop short
+        // of it by less than half of itself becomes half of what is left. An ISPH step's pressure
+        // source grows as 1 / dt^2, and a sliver (6.4e-6 s after 7.7e-4 s steps, the dam break at
+        // dx = 0.01 m) gave pressures of 7e7 Pa and a blow-up 15 steps later.
         const double target = std::min(next_output, options.t_end);
-        if (state.time + dt > target - eps) dt = target - state.time;
+        const double remaining = target - state.time;
+        if (dt > remaining - eps)
+            dt = remaining;
+        else if (dt > 0.5 * remaining)
+            dt = 0.5 * remaining;
         if (!options.failure_file.empty()) last_good = state;  // reuses its storage after the first step
         try {
             try {

@@ -5,9 +5,11 @@
 // leaving the domain: tests/io/test_checkpoint.cpp.)
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
@@ -102,6 +104,41 @@ TEST_CASE("a density error beyond max_density_error stops the run naming the par
         r.max_density_error = -1;
         CHECK_THROWS_WITH(r.validate(), Contains("max_density_error"));
     }
+}
+
+// The run loop lands on every output time without a sliver of a step (run.hpp): an ISPH step's
+// pressure source grows as 1 / dt^2, and a 6.4e-6 s step after 7.7e-4 s ones blew the dam break
+// at dx = 0.01 m up. A fixed dt of 1e-4 s with outputs every 2.1e-4 s: each interval is one full
+// step and two of 0.55 dt, where cutting the full steps short would leave one of 0.1 dt.
+TEST_CASE("the run loop reaches each output time without a step below half the chosen dt", "[integrators][run]") {
+    struct Recording : shoal::WCSPH<2, double> {
+        using shoal::WCSPH<2, double>::WCSPH;
+        std::vector<double> steps;
+        void step(state_type& state, double dt) {
+            steps.push_back(dt);
+            shoal::WCSPH<2, double>::step(state, dt);
+        }
+    };
+    Recording::Options o;
+    shoal::configure_dam_break(o, 0.05, small_tank);
+    Recording::state_type state;
+    auto solver = shoal::make_dam_break<Recording>(state, o, small_tank);
+    constexpr double dt = 1e-4, every = 2.1e-4;
+    auto r = quiet(10 * every);
+    r.time_step = shoal::FixedTimeStep{.dt = dt};
+    r.output_every = every;
+    std::vector<double> output_times;
+    shoal::run(solver, state, r, [&](const auto& s) { output_times.push_back(s.time); });
+    const double shortest = *std::min_element(solver.steps.begin(), solver.steps.end());
+    double worst_landing = 0;
+    for (double t : output_times) worst_landing = std::max(worst_landing, std::abs(t - every * std::round(t / every)));
+    std::printf("fixed dt %.1e s, outputs every %.1e s: %zu steps, shortest %.3f dt (tol >= 0.5), %zu outputs, "
+                "largest distance from a multiple of the interval %.1e s (tol 1e-12)\n",
+                dt, every, solver.steps.size(), shortest / dt, output_times.size(), worst_landing);
+    CHECK(shortest >= 0.5 * dt * (1 - 1e-9));
+    CHECK(output_times.size() == 11u);  // the initial state and ten intervals
+    CHECK(worst_landing <= 1e-12);
+    CHECK(solver.steps.size() == 30u);
 }
 
 }  // namespace test_failure_diagnostics

@@ -171,47 +171,64 @@ TEST_CASE("ISPH with the consistent Laplacian: one projection from rest is hydro
     CHECK(consistent.speed < 1e-3);
 }
 
-// Reusing the preconditioner (EigenBiCGSTAB::refactor_every): ConsistentISPH on a small dam break,
-// 40 steps at a fixed dt with a fresh preconditioner (SurfaceBlockAMG) every step and with one
-// every 10 solves.
-// The pressures are converged to the same tolerance (1e-6), so the two runs may differ only at
+// Reusing the preconditioner (EigenBiCGSTAB::refactor_every) or only its multigrid hierarchy
+// (EigenBiCGSTAB::hierarchy_reuse 4): ConsistentISPH on a small dam break, 40 steps at a fixed dt,
+// against a run with a fresh preconditioner and hierarchy every step. The preconditioner reuse
+// runs at dx = 0.025 m; the hierarchy's at dx = 0.0125 m, where the system (about 1,900
+// unknowns) is above the multigrid's coarse size.
+// The pressures are converged to the same tolerance (1e-6), so the runs may differ only at
 // that level: positions within 1e-5 dx, pressures within 1e-4 rho g H.
-TEST_CASE("ISPH: a reused preconditioner gives the same flow to the solver's tolerance", "[isph][pressure]") {
+TEST_CASE("ISPH: a reused preconditioner or multigrid hierarchy gives the same flow to the solver's tolerance", "[isph][pressure]") {
     using Solver = shoal::ConsistentISPH<2>;
     const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
     struct Run {
         Solver::state_type state;
-        int iterations = 0, factorisations = 0;
+        int iterations = 0, factorisations = 0, kept_hierarchies = 0;
     };
-    auto run = [&](int refactor_every) {
+    auto run = [&](double dx, int refactor_every, int hierarchy_reuse) {
         Solver::Options o;
-        shoal::configure_dam_break(o, 0.025, tank);
+        shoal::configure_dam_break(o, dx, tank);
         o.pressure.refactor_every = refactor_every;
+        o.pressure.hierarchy_reuse = hierarchy_reuse;
         Run r;
         auto solver = shoal::make_dam_break<Solver>(r.state, o, tank);
         for (int k = 0; k < 40; ++k) {
             solver.step(r.state, 2e-3);
             r.iterations += solver.last_solve().iterations;
             r.factorisations += solver.last_solve().factorised;
+            r.kept_hierarchies += solver.last_solve().hierarchy_kept;
         }
         return r;
     };
-    const Run fresh = run(1), reused = run(10);
-    const auto& a = fresh.state.particles;
-    const auto& b = reused.state.particles;
-    REQUIRE(a.size() == b.size());
-    double dx_max = 0, dp_max = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        dx_max = std::max(dx_max, (a[shoal::field::position][i] - b[shoal::field::position][i]).norm() / 0.025);
-        dp_max = std::max(dp_max, std::abs(a[shoal::field::pressure][i] - b[shoal::field::pressure][i]) / (1000 * 9.81 * 0.5));
-    }
+    auto difference = [](const Run& x, const Run& y, double dx) {
+        const auto& a = x.state.particles;
+        const auto& b = y.state.particles;
+        REQUIRE(a.size() == b.size());
+        double dx_max = 0, dp_max = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            dx_max = std::max(dx_max, (a[shoal::field::position][i] - b[shoal::field::position][i]).norm() / dx);
+            dp_max = std::max(dp_max, std::abs(a[shoal::field::pressure][i] - b[shoal::field::pressure][i]) / (1000 * 9.81 * 0.5));
+        }
+        return std::pair{dx_max, dp_max};
+    };
+    const Run fresh = run(0.025, 1, 1), reused = run(0.025, 10, 1), fine_fresh = run(0.0125, 1, 1), kept = run(0.0125, 1, 4);
+    const auto [dx_reused, dp_reused] = difference(fresh, reused, 0.025);
+    const auto [dx_kept, dp_kept] = difference(fine_fresh, kept, 0.0125);
     std::printf("preconditioner built every solve: %d times, %d BiCGSTAB iterations; every 10th solve: %d times, %d iterations; "
                 "largest difference after 40 steps: position %.2e dx (tol 1e-5), pressure %.2e rho g H (tol 1e-4)\n",
-                fresh.factorisations, fresh.iterations, reused.factorisations, reused.iterations, dx_max, dp_max);
+                fresh.factorisations, fresh.iterations, reused.factorisations, reused.iterations, dx_reused, dp_reused);
+    std::printf("dx = 0.0125 m, a new multigrid hierarchy every set-up: %d iterations; one serving 4 set-ups: kept in %d of 40 "
+                "(at most 30), %d iterations; largest difference: position %.2e dx (tol 1e-5), pressure %.2e rho g H (tol 1e-4)\n",
+                fine_fresh.iterations, kept.kept_hierarchies, kept.iterations, dx_kept, dp_kept);
     CHECK(fresh.factorisations == 40);
     CHECK(reused.factorisations < 40);
-    CHECK(dx_max < 1e-5);
-    CHECK(dp_max < 1e-4);
+    CHECK(dx_reused < 1e-5);
+    CHECK(dp_reused < 1e-4);
+    CHECK(fine_fresh.kept_hierarchies == 0);
+    CHECK(kept.kept_hierarchies > 0);
+    CHECK(kept.kept_hierarchies <= 30);
+    CHECK(dx_kept < 1e-5);
+    CHECK(dp_kept < 1e-4);
 }
 
 TEST_CASE("ISPH in float: the pressure solve in double converges and follows the double run", "[isph][pressure]") {

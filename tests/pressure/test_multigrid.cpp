@@ -3,6 +3,7 @@
 // each as the preconditioner of BiCGSTAB to a relative residual of 1e-8.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <utility>
 #include <vector>
@@ -112,6 +113,43 @@ TEST_CASE("SurfaceRowsAMG: the block is the non-Z rows alone and BiCGSTAB still 
     CHECK(report.converged);
     CHECK(report.residual <= 1e-7);
     CHECK(report.iterations <= 10);
+}
+
+// hierarchy_reuse: a later set-up within the reuse count keeps the multigrid hierarchy and swaps
+// in the new finest-level matrix only. The later matrices change as a free surface does: the band
+// of wide rows grows from 6 to 8 grid rows and every diagonal grows by 0 to 5 %. BiCGSTAB with
+// the kept hierarchy must converge to 1e-8 within the bound of a fresh set-up (10 iterations);
+// the fourth set-up (reuse 3) and one of another size build a new hierarchy.
+TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy preconditions a changed matrix and is rebuilt on schedule", "[pressure][amg]") {
+    auto changed = [](int band, double phase) {
+        Matrix A = poisson(band_grid, band);
+        for (int k = 0; k < A.rows(); ++k) A.coeffRef(k, k) *= 1.0 + 0.025 * (1.0 + std::sin(phase + k));
+        return A;
+    };
+    shoal::SurfaceBlockAMG<double> preconditioner;
+    preconditioner.hierarchy_reuse = 3;
+    const std::vector<Matrix> matrices{changed(band_rows, 0.0), changed(band_rows + 1, 1.0), changed(band_rows + 2, 2.0),
+                                       changed(band_rows + 2, 3.0)};
+    const std::vector<bool> expected_kept{false, true, true, false};
+    for (std::size_t k = 0; k < matrices.size(); ++k) {
+        const Matrix& A = matrices[k];
+        preconditioner.compute(A);
+        REQUIRE(preconditioner.info() == Eigen::Success);
+        const Vector b = Vector::Ones(A.rows());
+        Vector x = Vector::Zero(A.rows());
+        Eigen::Index iterations = 100;
+        double tolerance = 1e-8;
+        Eigen::internal::bicgstab(A, b, x, preconditioner, iterations, tolerance);
+        const double residual = (b - A * x).norm() / b.norm();
+        std::printf("set-up %zu (hierarchy_reuse 3): hierarchy kept %d (expected %d), %ld iterations (tol 10), residual %.2e (tol 1e-7)\n",
+                    k + 1, static_cast<int>(preconditioner.hierarchy_kept()), static_cast<int>(expected_kept[k]),
+                    static_cast<long>(iterations), residual);
+        CHECK(preconditioner.hierarchy_kept() == expected_kept[k]);
+        CHECK(iterations <= 10);
+        CHECK(residual <= 1e-7);
+    }
+    preconditioner.compute(poisson(band_grid - 10, band_rows));  // another size: a new hierarchy
+    CHECK_FALSE(preconditioner.hierarchy_kept());
 }
 
 // At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own

@@ -31,9 +31,10 @@ struct NoWallContact {
 /// (Koshizuka, Nobe & Oka 1998, Int. J. Numer. Meth. Fluids 26; Lee et al. 2011, Comput.
 /// Methods Appl. Mech. Engrg. 200), with a smooth normal instead of the pair direction.
 ///
-/// A fluid particle i closer than `clearance` dx to a wall particle, and moving towards the wall
-/// relative to it, loses its wall-normal relative velocity (restitution e = 0) or has it
-/// reversed with e > 0:
+/// A fluid particle i closer than `clearance` dx to a wall particle, measured along the wall
+/// normal n_i (the gap min_w (r_i - r_w).n_i over the wall particles within reach, see `apply`),
+/// and moving towards the wall relative to it, loses its wall-normal relative velocity
+/// (restitution e = 0) or has it reversed with e > 0:
 /// \f[ v_i \leftarrow v_i - (1 + e)\,\min(0,\, (v_i - u_w)\cdot n_i)\, n_i, \qquad
 ///     n_i = \frac{\sum_w W_{iw}\,(r_i - r_w)}{|\sum_w W_{iw}\,(r_i - r_w)|}, \qquad
 ///     u_w = \frac{\sum_w W_{iw}\, v_w}{\sum_w W_{iw}}, \f]
@@ -42,8 +43,13 @@ struct NoWallContact {
 /// velocity is kept (the pair direction r_iw of the nearest wall particle would tilt the impulse
 /// along a lattice wall and brake a particle sliding along it). A particle at rest next to a wall
 /// sits dx from the first wall layer, so with the default clearance of 0.5 dx the constraint
-/// acts only on a particle that has already come halfway into the gap, and costs a still tank
-/// nothing (tests/integrators/test_wall_contact.cpp).
+/// acts only on a particle that has come halfway into the gap, that is to the wall's face, and
+/// costs a still tank nothing (tests/integrators/test_wall_contact.cpp). Measured along the
+/// normal rather than as the distance to the nearest wall particle, the face is the trigger
+/// wherever the particle is along a lattice wall: by distance, a particle midway between two
+/// wall particles triggered only level with their centres, dx / 2 past the face, and in the ISPH
+/// dam break at a/dx = 20 two particles in such gaps ended 0.02 and 0.06 dx below the floor's
+/// face (session 23).
 ///
 /// With `pair_clearance` > 0 the same collision acts between fluid particles (the MPS collision
 /// model proper, Lee et al. 2011): a fluid pair closer than pair_clearance dx that approaches
@@ -76,18 +82,24 @@ struct WallCollision {
                       std::vector<unsigned char>& contact, std::span<const Scalar> mass = {}) const {
         using vec_type = Vec<Scalar, Dim>;
         const Scalar trigger = static_cast<Scalar>(clearance) * dx;
-        const Scalar trigger_sq = trigger * trigger;
+        // The wall particles that count: the distance along the normal is at most the distance
+        // itself, and on a lattice wall the nearest wall particle is within dx / 2 across the
+        // normal, so one within the clearance along the normal is within this reach. (Farther
+        // ones, such as the other wall's particles at a corner, would have short projections on
+        // the corner's oblique normal without being near.)
+        const Scalar reach_sq = trigger * trigger + Scalar(0.5) * dx * dx;
         const auto e = static_cast<Scalar>(restitution);
         contact.assign(v.size(), 0);
         Hood::parallel_for(v.size(), [&](std::size_t i) {
             if (!is_fluid[i]) return;
-            // First the nearest wall particle (distances only), then, for the few particles
-            // within the clearance, the kernel-weighted normal and wall velocity.
+            // First the nearest wall particle (distances only); then, for the few particles that
+            // may be within the clearance, the kernel-weighted normal, the distance along it to
+            // the nearest wall particle and the wall velocity.
             Scalar nearest_sq = std::numeric_limits<Scalar>::max();
             hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type&, Scalar r2) {
                 if (!is_fluid[w]) nearest_sq = std::min(nearest_sq, r2);
             });
-            if (nearest_sq >= trigger_sq) return;
+            if (nearest_sq >= reach_sq) return;
             Scalar weight = 0;
             vec_type offset = vec_type::Zero(), wall_velocity = vec_type::Zero();
             hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
@@ -100,6 +112,11 @@ struct WallCollision {
             const Scalar length = offset.norm();
             if (!(weight > Scalar(0) && length > Scalar(0))) return;
             const vec_type n = offset / length;
+            Scalar gap = std::numeric_limits<Scalar>::max();
+            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
+                if (!is_fluid[w] && r2 < reach_sq) gap = std::min(gap, r_iw.dot(n));
+            });
+            if (gap >= trigger) return;
             const Scalar approach = (v[i] - wall_velocity / weight).dot(n);
             if (approach >= Scalar(0)) return;
             v[i] -= (Scalar(1) + e) * approach * n;

@@ -23,6 +23,7 @@ struct SolveReport {
     std::size_t unknowns = 0;
     bool refactorised = false;  ///< IncompleteLUT: the cheap factor failed and the near-exact one was used
     bool factorised = true;     ///< the preconditioner was built for this solve (false: an earlier one reused)
+    bool hierarchy_kept = false;  ///< multigrid preconditioners: the set-up kept an earlier hierarchy (EigenBiCGSTAB::hierarchy_reuse)
     double seconds = 0.0;     ///< wall time of the pressure step (assembly + solve), set by the ISPH solver
     std::ptrdiff_t worst_unknown = -1;  ///< not converged: the unknown with the largest |b - A p| (or a non-finite one); else -1
 };

@@ -131,6 +131,13 @@ struct EigenBiCGSTAB {
     double drop_tolerance = 1e-4;
     int fill_factor = 5;
     int refactor_every = 1;      ///< solves one preconditioner serves (see above)
+    /// SurfaceBlockAMG / SurfaceRowsAMG only: set-ups one multigrid hierarchy serves (their
+    /// `hierarchy_reuse`; the block's LU and the finest level are new every set-up). A solve
+    /// that does not converge with a kept hierarchy is repeated with a new one. Above 1 a run
+    /// restarted from a checkpoint (which starts with a new hierarchy) agrees with the
+    /// uninterrupted one to the solver's tolerance, not bit for bit. Default 1: on the dam break
+    /// 4 gains only before the impact (docs/benchmarks.md, session 23).
+    int hierarchy_reuse = 1;
 
     void validate() const {
         require_in_range("tolerance", tolerance, 1e-14, 0.5);
@@ -138,6 +145,7 @@ struct EigenBiCGSTAB {
         require_in_range("drop_tolerance", drop_tolerance, 0.0, 1.0);
         if (fill_factor < 1) throw_invalid("fill_factor", fill_factor, "integer >= 1");
         if (refactor_every < 1) throw_invalid("refactor_every", refactor_every, "integer >= 1");
+        if (hierarchy_reuse < 1) throw_invalid("hierarchy_reuse", hierarchy_reuse, "integer >= 1");
     }
 
     template <class S, class RowVisitor>
@@ -155,16 +163,20 @@ struct EigenBiCGSTAB {
         auto retry = [&](double drop, int fill) {
             const int failed_iterations = report.iterations;
             x = guess;
-            cache.build(A, drop, fill);
+            cache.preconditioner.reset();  // a new one: nothing kept from earlier set-ups
+            cache.build(A, drop, fill, hierarchy_reuse);
             report.factorised = true;
+            report.hierarchy_kept = false;
             iterate(A, b, x, cache, report);
             report.iterations += failed_iterations;
         };
         const bool reused = cache.ready && cache.unknowns == n && cache.uses < refactor_every;
-        if (!reused) cache.build(A, drop_tolerance, fill_factor);
+        if (!reused) cache.build(A, drop_tolerance, fill_factor, hierarchy_reuse);
         report.factorised = !reused;
+        report.hierarchy_kept = !reused && cache.kept_hierarchy();
         iterate(A, b, x, cache, report);
-        if (!report.converged && reused) retry(drop_tolerance, fill_factor);  // an older factor failed: this step's own
+        // An older factor or multigrid hierarchy failed: this step's own.
+        if (!report.converged && (reused || cache.kept_hierarchy())) retry(drop_tolerance, fill_factor);
         if constexpr (has_thresholds) {
             if (!report.converged && (drop_tolerance > near_exact_drop || fill_factor < near_exact_fill)) {
                 retry(near_exact_drop, near_exact_fill);
@@ -198,8 +210,15 @@ private:
         Factor& operator=(Factor&&) noexcept = default;
         ~Factor() = default;
 
-        void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill) {
-            preconditioner = std::make_unique<Precond<S>>();
+        // Sets the preconditioner up for A: a new one, or the existing one again where it keeps
+        // something between set-ups (a multigrid hierarchy).
+        void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill, int hierarchy_reuse) {
+            if constexpr (has_hierarchy) {
+                if (!preconditioner) preconditioner = std::make_unique<Precond<S>>();
+                preconditioner->hierarchy_reuse = hierarchy_reuse;
+            } else {
+                preconditioner = std::make_unique<Precond<S>>();
+            }
             if constexpr (has_thresholds) {
                 preconditioner->setDroptol(static_cast<S>(drop));
                 preconditioner->setFillfactor(fill);
@@ -209,8 +228,13 @@ private:
             uses = 0;
             ready = preconditioner->info() == Eigen::Success;
         }
+        bool kept_hierarchy() const {
+            if constexpr (has_hierarchy) return preconditioner && preconditioner->hierarchy_kept();
+            return false;
+        }
     };
     static constexpr bool has_thresholds = requires(Precond<double> p) { p.setDroptol(1.0); };
+    static constexpr bool has_hierarchy = requires(Precond<double> p) { p.hierarchy_reuse = 1; };
     static constexpr double near_exact_drop = 1e-12;  // Eigen's own ILUT defaults
     static constexpr int near_exact_fill = 10;
 

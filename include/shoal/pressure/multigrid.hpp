@@ -102,6 +102,18 @@ public:
         return *this;
     }
 
+    /// Keeps the hierarchy (prolongators, coarse operators, coarse LU) and replaces only the
+    /// finest level's matrix, which the smoothing and the fine-level residual use. Returns false,
+    /// changing nothing, when there is no hierarchy to keep or A has another size.
+    bool refresh_finest(matrix_type&& A) {
+        if (levels_.size() < 2 || info_ != Eigen::Success || A.rows() != levels_.front().A.rows()) return false;
+        vector_type inv_diag = A.diagonal().cwiseInverse();
+        if (!inv_diag.allFinite()) return false;
+        levels_.front().A = std::move(A);
+        levels_.front().inv_diag = std::move(inv_diag);
+        return true;
+    }
+
     vector_type solve(const vector_type& b) const {
         vector_type x;
         cycle(0, b, x);
@@ -341,6 +353,17 @@ public:
     /// nothing measurable, and with 0.02 the dam break at dx = 0.01 m (cubic) stopped at
     /// t = 0.42 s with a density blow-up at a particle near the floor, a second that 0 runs through.
     double surrogate_drop = WithNeighbours ? 0.0 : 0.02;
+    /// Set-ups one multigrid hierarchy serves. The particles move a fraction of dx per step, so
+    /// the coarse levels of one step's surrogate still precondition the next steps' well: a
+    /// `compute` within this many of the last full set-up, with the same number of unknowns,
+    /// replaces only the finest level's matrix (`AggregationAMG::refresh_finest`); the block's LU
+    /// is new every time. Measured (ConsistentISPH dam break, docs/benchmarks.md, session 23):
+    /// at dx = 0.01 m, one thread, the first 0.15 s take 8.5-10.7 s with 4 against 12.1-13.8 s
+    /// with 1 (4.41 against 4.40 iterations per step); over the whole second the number of
+    /// unknowns changes nearly every step after the impact (flagged surface, removed particles)
+    /// and the gain is gone (dx = 0.02 m, one thread: 39.1 against 40.3 s; dx = 0.01 m, two
+    /// threads: 214 against 205 s). 1: a new hierarchy every set-up.
+    int hierarchy_reuse = 1;
 
     BasicSurfaceBlockAMG& compute(const matrix_type& A) {
         const auto n = static_cast<int>(A.rows());
@@ -367,6 +390,8 @@ public:
         direct_ = n <= amg_.coarse_size || std::all_of(member.begin(), member.end(), [](unsigned char m) { return m != 0; });
         if (direct_) {
             block_.clear();
+            hierarchy_age_ = hierarchy_reuse;  // the hierarchy, if any, is out of date: rebuild it next time
+            hierarchy_kept_ = false;
             info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
@@ -413,7 +438,15 @@ public:
         SHOAL_OMP(parallel sections num_threads(threads))
         {
             SHOAL_OMP(section)
-            amg_.compute(std::move(M));
+            {
+                const bool keep = hierarchy_age_ < hierarchy_reuse && amg_.refresh_finest(std::move(M));
+                if (!keep) {
+                    amg_.compute(std::move(M));
+                    hierarchy_age_ = 0;
+                }
+                ++hierarchy_age_;
+                hierarchy_kept_ = keep;
+            }
             SHOAL_OMP(section)
             {
                 if (!block_.empty()) block_ok = lu_.compute(B);
@@ -441,6 +474,8 @@ public:
     }
     Eigen::ComputationInfo info() const { return info_; }
     std::size_t block_size() const { return block_.size(); }
+    /// Whether the last `compute` kept an earlier multigrid hierarchy (see `hierarchy_reuse`).
+    bool hierarchy_kept() const { return hierarchy_kept_; }
 
 private:
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
@@ -448,6 +483,8 @@ private:
     PatternReusingLU<S> lu_;
     std::vector<int> block_;
     bool direct_ = false;
+    int hierarchy_age_ = 0;  // set-ups served by the current hierarchy
+    bool hierarchy_kept_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
