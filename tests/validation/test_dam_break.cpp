@@ -162,8 +162,8 @@ TEST_CASE("ISPH dam break: front within 5 % of the MPS simulation of Koshizuka &
     CHECK(isph_dam_break().max_error_mps < 0.05);
 }
 
-// The issue's goal for ISPH. Not met: the front leads Martin & Moyce by up to 17.7 % near
-// T = 1.2 (WCSPH, with artificial viscosity 0.1, by 9.8 %), and Koshizuka & Oka by up to 21.7 %;
+// The issue's goal for ISPH. Not met: the front leads Martin & Moyce by up to 17.6 % near
+// T = 1.2 (WCSPH, with artificial viscosity 0.1, by 9.8 %), and Koshizuka & Oka by up to 21.2 % (session 23);
 // see docs/isph_status.md.
 TEST_CASE("ISPH dam break: front within 5 % of Martin & Moyce for T <= 3 (not met)", "[validation][isph][dam-break][!mayfail][shared-run][run-isph-dam-break]") {
     CHECK(isph_dam_break().max_error < 0.05);
