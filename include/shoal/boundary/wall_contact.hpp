@@ -82,11 +82,11 @@ struct WallCollision {
                       std::vector<unsigned char>& contact, std::span<const Scalar> mass = {}) const {
         using vec_type = Vec<Scalar, Dim>;
         const Scalar trigger = static_cast<Scalar>(clearance) * dx;
-        // The wall particles that count: the distance along the normal is at most the distance
-        // itself, and on a lattice wall the nearest wall particle is within dx / 2 across the
-        // normal, so one within the clearance along the normal is within this reach. (Farther
-        // ones, such as the other wall's particles at a corner, would have short projections on
-        // the corner's oblique normal without being near.)
+        // The wall particles that count: on a lattice wall the nearest wall particle is within
+        // dx / 2 along each direction of the wall, so at most sqrt(0.5) dx across the normal
+        // (in 3D; dx / 2 in 2D), and one within the clearance along the normal is within this
+        // reach. (Farther ones, such as the other wall's particles at a corner, would have short
+        // projections on the corner's oblique normal without being near.)
         const Scalar reach_sq = trigger * trigger + Scalar(0.5) * dx * dx;
         const auto e = static_cast<Scalar>(restitution);
         contact.assign(v.size(), 0);
