@@ -350,8 +350,9 @@ public:
     /// iterations. 24 across, cubic: 1.77 / 1.29 / 1.22 s, 8 iterations. The 2D dam-break
     /// column (a/dx = 100, quintic): 163-164 ms at 0, 159-160 ms at 0.02, 3.75 iterations both.
     /// Default 0.02 in 3D (`SurfaceRowsAMG`) and 0 in 2D (`SurfaceBlockAMG`): in 2D it saved
-    /// nothing measurable, and with 0.02 the dam break at dx = 0.01 m (cubic) stopped at
-    /// t = 0.42 s with a density blow-up at a particle near the floor, a second that 0 runs through.
+    /// nothing measurable. (A blow-up of the dam break at dx = 0.01 m with 0.02 in 2D was the run
+    /// loop's sliver step before an output time, fixed in session 23; with the fix that run
+    /// passes t = 0.6 s, beyond the old failure at 0.42 s.)
     double surrogate_drop = WithNeighbours ? 0.0 : 0.02;
     /// Set-ups one multigrid hierarchy serves. The particles move a fraction of dx per step, so
     /// the coarse levels of one step's surrogate still precondition the next steps' well: a
