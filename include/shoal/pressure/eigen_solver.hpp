@@ -176,7 +176,7 @@ struct EigenBiCGSTAB {
         report.hierarchy_kept = !reused && cache.kept_hierarchy();
         iterate(A, b, x, cache, report);
         // An older factor or multigrid hierarchy failed: this step's own.
-        if (!report.converged && (reused || cache.kept_hierarchy())) retry(drop_tolerance, fill_factor);
+        if (!report.converged && (reused || report.hierarchy_kept)) retry(drop_tolerance, fill_factor);
         if constexpr (has_thresholds) {
             if (!report.converged && (drop_tolerance > near_exact_drop || fill_factor < near_exact_fill)) {
                 retry(near_exact_drop, near_exact_fill);
