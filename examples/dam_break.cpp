@@ -45,6 +45,7 @@ int simulate(const Options& opt) {
     typename Solver::Options so;
     shoal::configure_dam_break(so, opt.dx, opt.geometry, opt.alpha);
     so.cfl = cfl_for(opt);
+    if constexpr (requires { so.pressure_cfl; }) so.pressure_cfl = opt.pressure_cfl;
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { so.pressure.hierarchy_reuse; }) so.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;

@@ -30,13 +30,15 @@ struct Options : examples::RunControl {
     double pair_clearance = 0.5;  // ConsistentISPH's fluid-fluid collision distance, in dx (0: none)
     double band_divergence = shoal::ConsistentLaplacian{}.band_divergence;  // where the consistent rows' band starts
     std::optional<double> cfl;    // the Courant number; absent: cfl_for(solver)
+    double pressure_cfl = 0.6;    // ISPH's pressure limit C_p, dt <= C_p h / sqrt(P_max / rho); see cfl_for
 };
 
-// The default Courant number. ISPH: 0.4, twice the library's 0.2. Measured on this dam break
-// (open tank, cubic, 1 s): the same front against Martin & Moyce to 0.3 % at dx = 0.05, 0.02 and
-// 0.01 m, in 0.66-0.68 of the steps and 0.62-0.66 of the wall time (docs/benchmarks.md, session
-// 19). WCSPH: the library's acoustic 0.2.
-inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.4 : 0.2); }
+// The default Courant number. ISPH: 0.8, four times the library's 0.2, with the pressure limit
+// at 0.6 (the library's 0.4; a still tank goes unstable above 0.69-0.76). Measured on this dam
+// break (open tank, cubic, 1 s) against 0.4 and 0.4: the same front against Martin & Moyce to
+// 0.7 % at dx = 0.05, 0.02 and 0.01 m, in 0.53-0.62 of the steps and 0.55 of the wall time
+// (docs/benchmarks.md, session 24). WCSPH: the library's acoustic 0.2.
+inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.8 : 0.2); }
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
     return shoal::parse_number_list("probe-heights", text, 0.0, tank_height, false, "height (m)");
@@ -56,8 +58,12 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .optional_number("dt", opt.dt, "fixed time step, s (absent: adaptive)", 1e-9, 1.0)
         .optional_number("cfl", opt.cfl,
                          "adaptive dt: Courant number C, dt <= C h / |V|max (ISPH) or C h / (c0 + |V|max) (WCSPH) "
-                         "(absent: 0.4 for isph, 0.2 for wcsph; docs/benchmarks.md, time to solution)",
+                         "(absent: 0.8 for isph, 0.2 for wcsph; docs/benchmarks.md, time to solution)",
                          1e-3, 1.0)
+        .number("pressure-cfl", opt.pressure_cfl,
+                "ISPH: adaptive dt also <= C_p h / sqrt(P_max / rho), the speed of the pressure field (a still tank is unstable above "
+                "0.69-0.76; docs/benchmarks.md, time to solution)",
+                1e-3, 1.0)
         .number("column-width", opt.geometry.column_width, "water column width a, m", 1e-3, 1e3)
         .number("column-height", opt.geometry.column_height, "water column height, m", 1e-3, 1e3)
         .number("tank-length", opt.geometry.tank_length, "tank length, m", 1e-3, 1e3)

@@ -197,30 +197,41 @@ TEST_CASE("a single particle falls under gravity onto a wall: analytic until con
 // The adaptive dt of ISPH on a still tank from rest (0.4 m x 0.4 m, 40 steps): before the
 // pressure limit (ThreeStepISPH::Options::pressure_cfl) the first steps took the body-force
 // limit 0.25 sqrt(h/g), 9.1e-3 s at dx = 0.01 m, above where this tank is unstable (5e-3 s:
-// docs/isph_status.md, session 11), and the tank blew up (1-7 m/s within 20 steps).
+// docs/isph_status.md, session 11), and the tank blew up (1-7 m/s within 20 steps). Run at the
+// library's pressure_cfl (0.4, 40 steps) and at the dam_break driver's (0.6, the same simulated
+// time in fewer steps: this cubic-spline lattice rearranges under load at a rate set by time,
+// not by dt; docs/benchmarks.md, session 24).
 TEST_CASE("ISPH still tank from rest with the adaptive dt stays still at dx = 0.02 to 0.005 m", "[validation][stability]") {
     using Solver = shoal::ConsistentISPH<2, double, shoal::CubicSpline>;
     using V = shoal::Vec<double, 2>;
     for (const double dx : {0.02, 0.01, 0.005}) {
-        Solver::Options o;
-        o.sph.dx = dx;
-        Solver::state_type state;
-        shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, 0.4), dx, o.sph.rho0);
-        shoal::add_wall_box(state.particles, V(0, 0), V(0.4, 0.5), dx, shoal::wall_layers_for<Solver::kernel_type>(o.sph.h_over_dx),
-                            o.sph.rho0, true);
-        Solver solver(o);
-        double vmax = 0, dt_first = 0;
-        for (int k = 0; k < 40; ++k) {
-            const double dt = shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
-            if (k == 0) dt_first = dt;
-            solver.step(state, dt);
+        double t_end = 0;
+        for (const double pressure_cfl : {Solver::Options{}.pressure_cfl, 0.6}) {
+            Solver::Options o;
+            o.sph.dx = dx;
+            o.pressure_cfl = pressure_cfl;
+            Solver::state_type state;
+            shoal::add_fluid_block(state.particles, V(0, 0), V(0.4, 0.4), dx, o.sph.rho0);
+            shoal::add_wall_box(state.particles, V(0, 0), V(0.4, 0.5), dx, shoal::wall_layers_for<Solver::kernel_type>(o.sph.h_over_dx),
+                                o.sph.rho0, true);
+            Solver solver(o);
+            double vmax = 0, dt_first = 0;
+            int steps = 0;
+            // The first run takes 40 steps; the second runs to the first one's end time.
+            while (t_end == 0 ? steps < 40 : state.time < t_end * (1 - 1e-12)) {
+                const double dt = shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
+                if (steps++ == 0) dt_first = dt;
+                solver.step(state, dt);
+            }
+            if (t_end == 0) t_end = state.time;
+            for (std::size_t i = 0; i < state.particles.size(); ++i)
+                if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid)
+                    vmax = std::max(vmax, static_cast<double>(state.particles[shoal::field::velocity][i].norm()));
+            std::printf("ISPH still tank, dx = %g m, pressure_cfl %.1f, adaptive dt (first %.2e s), %d steps to t = %.3f s: max speed "
+                        "%.2e m/s (tol 1e-2)\n",
+                        dx, pressure_cfl, dt_first, steps, state.time, vmax);
+            CHECK(vmax < 1e-2);
         }
-        for (std::size_t i = 0; i < state.particles.size(); ++i)
-            if (state.particles[shoal::field::kind][i] == shoal::ParticleKind::fluid)
-                vmax = std::max(vmax, static_cast<double>(state.particles[shoal::field::velocity][i].norm()));
-        std::printf("ISPH still tank, dx = %g m, adaptive dt (first %.2e s), 40 steps to t = %.3f s: max speed %.2e m/s (tol 1e-2)\n", dx,
-                    dt_first, state.time, vmax);
-        CHECK(vmax < 1e-2);
     }
 }
 

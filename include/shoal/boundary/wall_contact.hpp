@@ -96,13 +96,13 @@ struct WallCollision {
             // may be within the clearance, the kernel-weighted normal, the distance along it to
             // the nearest wall particle and the wall velocity.
             Scalar nearest_sq = std::numeric_limits<Scalar>::max();
-            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type&, Scalar r2) {
+            hood.for_each_neighbour_r2(i, [&](std::size_t w, const vec_type&, Scalar r2) {
                 if (!is_fluid[w]) nearest_sq = std::min(nearest_sq, r2);
             });
             if (nearest_sq >= reach_sq) return;
             Scalar weight = 0;
             vec_type offset = vec_type::Zero(), wall_velocity = vec_type::Zero();
-            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
+            hood.for_each_neighbour_r2(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
                 if (is_fluid[w]) return;
                 const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
                 weight += W;
@@ -113,7 +113,7 @@ struct WallCollision {
             if (!(weight > Scalar(0) && length > Scalar(0))) return;
             const vec_type n = offset / length;
             Scalar gap = std::numeric_limits<Scalar>::max();
-            hood.search().for_each_neighbour(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
+            hood.for_each_neighbour_r2(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
                 if (!is_fluid[w] && r2 < reach_sq) gap = std::min(gap, r_iw.dot(n));
             });
             if (gap >= trigger) return;
@@ -139,7 +139,7 @@ private:
             if (!is_fluid[i]) return;
             vec_type sum = vec_type::Zero();
             bool touched = false;
-            hood.search().for_each_neighbour(i, [&](std::size_t j, const vec_type& r_ij, Scalar r2) {
+            hood.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type& r_ij, Scalar r2) {
                 if (!is_fluid[j] || r2 >= trigger_sq || !(r2 > Scalar(0))) return;
                 const vec_type n = r_ij / std::sqrt(r2);
                 const Scalar approach = (v[i] - v[j]).dot(n);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -79,13 +80,31 @@ public:
     [[nodiscard]] const NeighboursT& search() const { return search_; }
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return search_.domain(); }
 
-    void update(std::span<const vec_type> x) {
+    /// \brief Re-bins the particles at positions x. With `keep_pairs`, it also stores every
+    /// particle's neighbours as the search finds them (index, r_ij, r_ij^2 and grad W_ij, in the
+    /// search's order), and the sweeps below read them instead of searching and evaluating the
+    /// kernel gradient again, until the next update: the same values in the same order, so the
+    /// sums are bit-identical. For solvers that sweep the same positions many times (an ISPH step
+    /// sweeps r* about a dozen times); it costs (4 + 2 Dim + 1) scalars per neighbour pair.
+    void update(std::span<const vec_type> x, bool keep_pairs = false) {
         if (!built_) {
             search_.build(x, support_radius<KernelT>(h_));
             built_ = true;
         } else {
             search_.update(x);
         }
+        pairs_kept_ = false;
+        if (keep_pairs) keep_neighbour_pairs(x.size());
+    }
+
+    /// \brief Whether the last update kept the neighbour pairs.
+    [[nodiscard]] bool pairs_kept() const { return pairs_kept_; }
+    /// \brief The number of neighbours of particle i.
+    [[nodiscard]] std::size_t neighbour_count(std::size_t i) const {
+        if (pairs_kept_) return pair_start_[i + 1] - pair_start_[i];
+        std::size_t count = 0;
+        search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
+        return count;
     }
 
     /// \brief Refuses two particles closer than `min_distance` (coincident particles: the pair
@@ -119,10 +138,25 @@ public:
     /// \brief Visits neighbours j of i with `f(j, rij, r, gradW_ij)`.
     template <class F>
     void for_each_neighbour(std::size_t i, F&& f) const {
+        if (pairs_kept_) {
+            for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k)
+                f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], std::sqrt(pair_r2_[k]), pair_grad_[k]);
+            return;
+        }
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
             const Scalar r = std::sqrt(r2);
             f(j, rij, r, kernel_.gradW(rij, r, h_));
         });
+    }
+
+    /// \brief Visits neighbours j of i as the search does, `f(j, rij, r2)` (no kernel gradient).
+    template <class F>
+    void for_each_neighbour_r2(std::size_t i, F&& f) const {
+        if (pairs_kept_) {
+            for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
+            return;
+        }
+        search_.for_each_neighbour(i, f);
     }
 
     /// \brief Visits each pair {i, j} within the support once, `f(i, j, rij, r2)`, on all threads
@@ -142,9 +176,7 @@ public:
         const Scalar w0 = kernel_.W(Scalar(0), h_);
         parallel_for(rho.size(), [&](std::size_t i) {
             Scalar sum = mass[i] * w0;
-            search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
-                sum += mass[j] * kernel_.W(std::sqrt(r2), h_);
-            });
+            for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar r2) { sum += mass[j] * kernel_.W(std::sqrt(r2), h_); });
             rho[i] = sum;
         });
     }
@@ -155,7 +187,7 @@ public:
         const Scalar w0 = kernel_.W(Scalar(0), h_);
         parallel_for(rho.size(), [&](std::size_t i) {
             Scalar sum = w0;
-            search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar r2) { sum += kernel_.W(std::sqrt(r2), h_); });
+            for_each_neighbour_r2(i, [&](std::size_t, const vec_type&, Scalar r2) { sum += kernel_.W(std::sqrt(r2), h_); });
             rho[i] = mass[i] * sum;
         });
     }
@@ -173,10 +205,44 @@ public:
     }
 
 private:
+    // Two sweeps of the search: the counts (then their prefix sums), then the pairs themselves.
+    void keep_neighbour_pairs(std::size_t n) {
+        pair_start_.resize(n + 1);
+        pair_start_[0] = 0;
+        parallel_for(n, [&](std::size_t i) {
+            std::size_t count = 0;
+            search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
+            pair_start_[i + 1] = count;
+        });
+        for (std::size_t i = 0; i < n; ++i) pair_start_[i + 1] += pair_start_[i];
+        const std::size_t pairs = pair_start_[n];
+        pair_j_.resize(pairs);
+        pair_r2_.resize(pairs);
+        pair_rij_.resize(pairs);
+        pair_grad_.resize(pairs);
+        parallel_for(n, [&](std::size_t i) {
+            std::size_t k = pair_start_[i];
+            search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
+                pair_j_[k] = static_cast<std::uint32_t>(j);
+                pair_r2_[k] = r2;
+                pair_rij_[k] = rij;
+                pair_grad_[k] = kernel_.gradW(rij, std::sqrt(r2), h_);
+                ++k;
+            });
+        });
+        pairs_kept_ = true;
+    }
+
     Scalar h_;
     KernelT kernel_{};
     NeighboursT search_;
     bool built_ = false;
+    // The kept pairs (update with keep_pairs): particle i's are [pair_start_[i], pair_start_[i + 1]).
+    bool pairs_kept_ = false;
+    std::vector<std::size_t> pair_start_;
+    std::vector<std::uint32_t> pair_j_;
+    std::vector<Scalar> pair_r2_;
+    std::vector<vec_type> pair_rij_, pair_grad_;
 };
 
 /// \brief Wall particles seen from the fluid (Adami, Hu & Adams 2012, J. Comput. Phys. 231):
@@ -257,7 +323,7 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
         if (kind[w] != ParticleKind::wall) return;
         Scalar wsum = 0, psum = 0;
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero(), hsum = Vec<Scalar, Dim>::Zero();
-        hood.search().for_each_neighbour(w, [&](std::size_t f, const Vec<Scalar, Dim>& rwf, Scalar r2) {
+        hood.for_each_neighbour_r2(w, [&](std::size_t f, const Vec<Scalar, Dim>& rwf, Scalar r2) {
             if (kind[f] != ParticleKind::fluid) return;
             const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
             wsum += W;
@@ -287,7 +353,7 @@ void wall_ghost_velocities(const Hood& hood, std::span<const unsigned char> is_f
         if (is_fluid[w]) return;
         Scalar wsum = 0;
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero();
-        hood.search().for_each_neighbour(w, [&](std::size_t f, const Vec<Scalar, Dim>&, Scalar r2) {
+        hood.for_each_neighbour_r2(w, [&](std::size_t f, const Vec<Scalar, Dim>&, Scalar r2) {
             if (!is_fluid[f]) return;
             const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
             wsum += W;

@@ -234,7 +234,7 @@ public:
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
         move_boundaries(x, x_old, state.time, dt_in);
-        hood_.update(x);
+        hood_.update(x, /*keep_pairs=*/true);  // the rest of the step sweeps r* a dozen times
         density(m, rho);
         // MorrisLaplacian: the walls' share of rho* is taken at r(t): the wall rows of the
         // pressure system already carry the wall-normal motion (Neumann data), so the source
@@ -391,7 +391,7 @@ private:
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             if (!is_fluid_[i]) return;
             Scalar sum = 0;
-            hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
+            hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar r2) {
                 if (!is_fluid_[j]) sum += (multiphase ? m[i] : m[j]) * hood_.kernel().W(std::sqrt(r2), hood_.h());
             });
             out[i] = sum;
@@ -469,7 +469,7 @@ private:
                     if (!is_fluid_[i] || !surface[i]) return;
                     bool seed = truncated_[i] != 0;
                     if (!seed)
-                        hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                        hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar) {
                             if (truncated_[j]) seed = true;
                         });
                     band_seed_[i] = seed;
@@ -479,29 +479,14 @@ private:
                 if (!is_fluid_[i]) return;
                 bool near = !band_only || band_seed_[i] != 0;
                 if (!near)
-                    hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
+                    hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar) {
                         if (band_seed_[j]) near = true;
                     });
                 consistent_rows_[i] = near;
             });
-            // The particles whose gradient rows the consistent rows reach (a consistent row and
-            // its fluid neighbours) keep their neighbours and kernel gradients (below).
-            gradient_row_start_.assign(n + 1, 0);
             neighbour_count_.assign(n, 0);
-            Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-                if (!is_fluid_[i]) return;
-                bool needed = consistent_rows_[i] != 0;
-                std::uint32_t count = 0;
-                hood_.search().for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar) {
-                    needed = needed || consistent_rows_[j] != 0;
-                    ++count;
-                });
-                neighbour_count_[i] = count;
-                if (needed) gradient_row_start_[i + 1] = count;
-            });
-            for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] += gradient_row_start_[i];
-            gradient_row_col_.resize(gradient_row_start_[n]);
-            gradient_row_grad_.resize(gradient_row_start_[n]);
+            for (std::size_t i = 0; i < n; ++i)
+                if (is_fluid_[i]) neighbour_count_[i] = static_cast<std::uint32_t>(hood_.neighbour_count(i));
             flag_droplets();
         }
         if constexpr (Source::needs_velocity_divergence) {
@@ -537,16 +522,10 @@ private:
             // and div_i(u) = d_i . u_i - sum_j div_weight(i,j) grad W_ij . u_j with d_i = sum_j div_weight(i,j) grad W_ij.
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 vec_type c = vec_type::Zero(), d = vec_type::Zero();
-                const bool keep = gradient_row_start_[i + 1] > gradient_row_start_[i];
-                std::size_t slot = gradient_row_start_[i];
                 if (is_fluid_[i])
                     hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
                         c += grad_self_weight(m, i, j) * g;
                         d += div_weight(m, i, j) * g;
-                        if (keep) {
-                            gradient_row_col_[slot] = static_cast<std::uint32_t>(j);
-                            gradient_row_grad_[slot++] = g;
-                        }
                     });
                 grad_self_[i] = c;
                 div_self_[i] = d;
@@ -616,7 +595,7 @@ private:
                 } else {
                     emit(k, Scalar(1));
                     const Scalar inv = Scalar(1) / walls_.weight_sum[i];
-                    hood_.search().for_each_neighbour(i, [&](std::size_t f, const vec_type&, Scalar r2) {
+                    hood_.for_each_neighbour_r2(i, [&](std::size_t f, const vec_type&, Scalar r2) {
                         if (is_fluid_[f] && unknown_of_[f] >= 0)
                             emit(static_cast<std::size_t>(unknown_of_[f]), -kernel.W(std::sqrt(r2), h) * inv);
                     });
@@ -655,7 +634,7 @@ private:
     // ConsistentLaplacian::droplet_size: a cluster of fluid particles closed under the kernel
     // support (no other fluid and no wall in reach of any member) with fewer than droplet_size
     // members is a splash droplet: droplet_ = 1, P = 0. Its members have fewer than droplet_size - 1
-    // neighbours each (neighbour_count_, from the gradient-row pass), so only such particles seed
+    // neighbours each (neighbour_count_), so only such particles seed
     // a search, and one with more ends it: the bulk costs nothing. A droplet need not be flagged
     // as free surface: a clump of four particles 0.3 dx apart in a splash (dam break, dx = 0.02 m,
     // t = 0.83 s) has more than the reference density, and its 4 x 4 block was singular to
@@ -671,7 +650,7 @@ private:
             cluster.assign(1, seed);
             bool closed = true;
             for (std::size_t k = 0; k < cluster.size() && closed; ++k)
-                hood_.search().for_each_neighbour(cluster[k], [&](std::size_t j, const vec_type&, Scalar) {
+                hood_.for_each_neighbour_r2(cluster[k], [&](std::size_t j, const vec_type&, Scalar) {
                     if (!closed || std::find(cluster.begin(), cluster.end(), j) != cluster.end()) return;
                     if (!small(j) || cluster.size() + 1 >= limit) {
                         closed = false;
@@ -747,11 +726,10 @@ private:
         }
         const Scalar weight = Scalar(1) - lambda;
         const vec_type d_i = weight * div_self_[i];
-        // The neighbours and kernel gradients of a gradient row, kept by solve_pressure in
-        // for_each_neighbour's order (so the sums are those of a fresh neighbour sweep).
+        // The neighbours and kernel gradients of a (fluid) particle's gradient row, from the pairs
+        // the neighbourhood kept at r*: a two-ring row evaluates no kernel.
         auto for_each_in_gradient_row = [&](std::size_t of, auto&& f) {
-            for (std::size_t s = gradient_row_start_[of]; s < gradient_row_start_[of + 1]; ++s)
-                f(static_cast<std::size_t>(gradient_row_col_[s]), gradient_row_grad_[s]);
+            hood_.for_each_neighbour(of, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) { f(j, g); });
         };
         // d_i . G_i
         add(i, d_i.dot(grad_self_[i]));
@@ -807,11 +785,6 @@ private:
     std::vector<std::size_t> droplet_cluster_;
     std::vector<std::uint32_t> neighbour_count_;
     std::vector<std::size_t> particle_of_;
-    // ConsistentLaplacian: the neighbours (CSR) and kernel gradients of the particles whose
-    // gradient rows enter consistent PPE rows; a two-ring row then evaluates no kernel.
-    std::vector<std::size_t> gradient_row_start_;
-    std::vector<std::uint32_t> gradient_row_col_;
-    std::vector<vec_type> gradient_row_grad_;
 };
 
 /// \brief Free-surface flags of ConsistentISPH: the density ratio (the paper's rho*/rho0 < 0.98)

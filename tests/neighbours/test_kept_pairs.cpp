@@ -1,0 +1,76 @@
+// Neighbourhood::update(x, keep_pairs = true) stores the pairs the search finds; the sweeps that
+// read them must see exactly what a fresh search and kernel evaluation give, in the same order.
+#include <catch2/catch.hpp>
+
+#include <cstddef>
+#include <random>
+#include <tuple>
+#include <vector>
+
+#include "shoal/integrators/sph_common.hpp"
+#include "shoal/kernels/cubic_spline.hpp"
+#include "shoal/neighbours/cell_list.hpp"
+
+namespace {
+
+template <int Dim>
+using Hood = shoal::Neighbourhood<Dim, double, shoal::CubicSpline<Dim, double>, shoal::CellList<Dim, double>>;
+
+// Every visit of the two sweeps, (i, j, rij, r, grad W) and (i, j, rij, r2), in visiting order.
+template <int Dim>
+auto sweeps(const Hood<Dim>& hood, std::size_t n) {
+    using V = shoal::Vec<double, Dim>;
+    std::vector<std::tuple<std::size_t, std::size_t, V, double, V>> with_gradient;
+    std::vector<std::tuple<std::size_t, std::size_t, V, double>> with_r2;
+    std::vector<std::size_t> counts;
+    for (std::size_t i = 0; i < n; ++i) {
+        hood.for_each_neighbour(i, [&](std::size_t j, const V& rij, double r, const V& g) { with_gradient.emplace_back(i, j, rij, r, g); });
+        hood.for_each_neighbour_r2(i, [&](std::size_t j, const V& rij, double r2) { with_r2.emplace_back(i, j, rij, r2); });
+        counts.push_back(hood.neighbour_count(i));
+    }
+    return std::make_tuple(with_gradient, with_r2, counts);
+}
+
+template <int Dim>
+void check_kept_pairs() {
+    using V = shoal::Vec<double, Dim>;
+    const double dx = 0.1;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.3 * dx, 0.3 * dx);
+    std::vector<V> x;
+    const int across = Dim == 2 ? 20 : 8;
+    const int total = Dim == 2 ? across * across : across * across * across;
+    for (int k = 0; k < total; ++k) {
+        V p;
+        int rest = k;
+        for (int a = 0; a < Dim; ++a, rest /= across) p[a] = (rest % across + 0.5) * dx + jitter(rng);
+        x.push_back(p);
+    }
+    // Periodic along x, closed elsewhere: the kept pairs carry the periodic displacements too.
+    shoal::Domain<Dim, double> domain{V::Zero(), V::Constant(across * dx), shoal::Domain<Dim, double>::all(shoal::Boundary::closed)};
+    domain.boundary[0] = shoal::Boundary::periodic;
+    Hood<Dim> searched(1.3 * dx, domain), kept(1.3 * dx, domain);
+    for (int round = 0; round < 2; ++round) {
+        searched.update(x);
+        kept.update(x, /*keep_pairs=*/true);
+        CHECK_FALSE(searched.pairs_kept());
+        CHECK(kept.pairs_kept());
+        const auto a = sweeps(searched, x.size());
+        const auto b = sweeps(kept, x.size());
+        CHECK(std::get<0>(a).size() > 10 * x.size());  // the sets are not trivially empty
+        CHECK(std::get<0>(a) == std::get<0>(b));        // bit for bit, in the same order
+        CHECK(std::get<1>(a) == std::get<1>(b));
+        CHECK(std::get<2>(a) == std::get<2>(b));
+        // An update without keep_pairs drops the kept pairs: the sweeps follow the new positions.
+        for (auto& p : x) p[Dim - 1] = std::min(p[Dim - 1] + 0.2 * dx, across * dx);
+        kept.update(x);
+        searched.update(x);
+        CHECK_FALSE(kept.pairs_kept());
+        CHECK(sweeps(kept, x.size()) == sweeps(searched, x.size()));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("kept neighbour pairs give the search's visits bit for bit in 2D", "[neighbours]") { check_kept_pairs<2>(); }
+TEST_CASE("kept neighbour pairs give the search's visits bit for bit in 3D", "[neighbours]") { check_kept_pairs<3>(); }
