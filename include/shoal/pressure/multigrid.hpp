@@ -146,38 +146,38 @@ private:
 
     // Greedy aggregation over the symmetrised strong-coupling graph: (1) a node none of whose
     // strong neighbours is taken roots an aggregate with all of them; (2) a node left over joins
-    // an aggregate from (1) it is strongly coupled to; (3) the rest group with their free
-    // neighbours. Returns agg[i] and the number of aggregates.
+    // the aggregate from (1) of its lowest-numbered strong neighbour in one; (3) the rest group
+    // with their free neighbours. Returns agg[i] and the number of aggregates. No step depends
+    // on the order in which a node's neighbours are listed, or on repeats, so the lists are
+    // left as filled (an entry strong both ways appears twice).
     static std::vector<int> aggregate(const matrix_type& A, double theta, int& count) {
         const int n = static_cast<int>(A.rows());
         const vector_type d = A.diagonal().cwiseAbs();
-        auto is_strong = [&](int i, int j, S v) { return j != i && std::abs(v) >= theta * std::sqrt(d[i] * d[j]); };
-        // The symmetrised graph in CSR: count both directions, fill, then sort and compact each row.
+        // Each entry's strength, once; then the symmetrised graph in CSR (both directions).
+        std::vector<unsigned char> is_strong(static_cast<std::size_t>(A.nonZeros()));
         std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+        std::size_t e = 0;
         for (int i = 0; i < n; ++i)
-            for (typename matrix_type::InnerIterator it(A, i); it; ++it)
-                if (is_strong(i, static_cast<int>(it.col()), it.value())) {
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it, ++e) {
+                const int j = static_cast<int>(it.col());
+                is_strong[e] = j != i && std::abs(it.value()) >= theta * std::sqrt(d[i] * d[j]);
+                if (is_strong[e]) {
                     ++start[static_cast<std::size_t>(i) + 1];
-                    ++start[static_cast<std::size_t>(it.col()) + 1];
+                    ++start[static_cast<std::size_t>(j) + 1];
                 }
+            }
         for (int i = 0; i < n; ++i) start[i + 1] += start[i];
         std::vector<int> fill(start.begin(), start.end() - 1), neighbours(static_cast<std::size_t>(start[n]));
+        e = 0;
         for (int i = 0; i < n; ++i)
-            for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
-                const int j = static_cast<int>(it.col());
-                if (is_strong(i, j, it.value())) {
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it, ++e)
+                if (is_strong[e]) {
+                    const int j = static_cast<int>(it.col());
                     neighbours[static_cast<std::size_t>(fill[i]++)] = j;
                     neighbours[static_cast<std::size_t>(fill[j]++)] = i;
                 }
-            }
-        std::vector<int> end(static_cast<std::size_t>(n));
-        for (int i = 0; i < n; ++i) {
-            auto first = neighbours.begin() + start[i], last = neighbours.begin() + start[i + 1];
-            std::sort(first, last);
-            end[i] = static_cast<int>(std::unique(first, last) - neighbours.begin());
-        }
         auto strong = [&](int i, auto&& f) {
-            for (int k = start[i]; k < end[i]; ++k) f(neighbours[static_cast<std::size_t>(k)]);
+            for (int k = start[i]; k < start[i + 1]; ++k) f(neighbours[static_cast<std::size_t>(k)]);
         };
         std::vector<int> agg(static_cast<std::size_t>(n), -1);
         count = 0;
@@ -191,10 +191,14 @@ private:
             ++count;
         }
         const std::vector<int> first = agg;
-        for (int i = 0; i < n; ++i)
-            if (agg[i] < 0) strong(i, [&](int j) {
-                    if (agg[i] < 0 && first[j] >= 0) agg[i] = first[j];
-                });
+        for (int i = 0; i < n; ++i) {
+            if (agg[i] >= 0) continue;
+            int lowest = n;
+            strong(i, [&](int j) {
+                if (first[j] >= 0) lowest = std::min(lowest, j);
+            });
+            if (lowest < n) agg[i] = first[lowest];
+        }
         for (int i = 0; i < n; ++i) {
             if (agg[i] >= 0) continue;
             agg[i] = count;
@@ -396,7 +400,6 @@ public:
             info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
-        A_ = A;
         // The surrogate M: each block row's positive off-diagonals, and those smaller than
         // surrogate_drop x its largest, lumped onto its diagonal.
         matrix_type M = A;
@@ -426,15 +429,10 @@ public:
                 position[static_cast<std::size_t>(i)] = static_cast<int>(block_.size());
                 block_.push_back(i);
             }
-        std::vector<Eigen::Triplet<S>> t;
-        for (std::size_t k = 0; k < block_.size(); ++k)
-            for (typename matrix_type::InnerIterator it(A, block_[k]); it; ++it)
-                if (position[static_cast<std::size_t>(it.col())] >= 0)
-                    t.emplace_back(static_cast<int>(k), position[static_cast<std::size_t>(it.col())], it.value());
-        Eigen::SparseMatrix<S> B(static_cast<Eigen::Index>(block_.size()), static_cast<Eigen::Index>(block_.size()));
-        B.setFromTriplets(t.begin(), t.end());
         bool block_ok = true;
-        // Independent set-ups, one per thread when there are two.
+        // Independent set-ups, one per thread when there are two. The block's LU is the shorter
+        // of the two (dam break, dx = 0.02 m, 2 threads: 2.9 s against 4.6 s over the second), so
+        // its section also gathers the block's matrix and keeps the copy of A that solve uses.
         const int threads = std::min(2, max_threads());
         SHOAL_OMP(parallel sections num_threads(threads))
         {
@@ -450,7 +448,8 @@ public:
             }
             SHOAL_OMP(section)
             {
-                if (!block_.empty()) block_ok = lu_.compute(B);
+                A_ = A;
+                if (!block_.empty()) block_ok = lu_.compute(block_matrix(A, position));
             }
         }
         info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
@@ -479,6 +478,18 @@ public:
     bool hierarchy_kept() const { return hierarchy_kept_; }
 
 private:
+    // The block's rows and columns of A (position: an unknown's place in the block, -1 outside).
+    Eigen::SparseMatrix<S> block_matrix(const matrix_type& A, const std::vector<int>& position) const {
+        std::vector<Eigen::Triplet<S>> t;
+        for (std::size_t k = 0; k < block_.size(); ++k)
+            for (typename matrix_type::InnerIterator it(A, block_[k]); it; ++it)
+                if (position[static_cast<std::size_t>(it.col())] >= 0)
+                    t.emplace_back(static_cast<int>(k), position[static_cast<std::size_t>(it.col())], it.value());
+        Eigen::SparseMatrix<S> B(static_cast<Eigen::Index>(block_.size()), static_cast<Eigen::Index>(block_.size()));
+        B.setFromTriplets(t.begin(), t.end());
+        return B;
+    }
+
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
     AggregationAMG<S> amg_;
     PatternReusingLU<S> lu_;
