@@ -52,6 +52,7 @@ struct Config {
     std::optional<double> dt{};   // fixed; absent: adaptive
     std::string scalar = "double";
     double cfl = 0.2;             // the Courant number of the adaptive dt (both solvers' default)
+    std::optional<double> pressure_cfl{};  // ISPH's pressure limit C_p; absent: the library's 0.4
 };
 
 struct Outcome {
@@ -72,6 +73,8 @@ void set_common(typename Solver::Options& o, const Config& c) {
     using S = decltype(o.sph.dx);
     o.sph.h_over_dx = static_cast<S>(c.h_over_dx);
     o.cfl = c.cfl;
+    if constexpr (requires { o.pressure_cfl; })
+        if (c.pressure_cfl) o.pressure_cfl = *c.pressure_cfl;
     if constexpr (requires { o.pressure.tolerance; }) o.pressure.tolerance = c.ppe_tolerance;
     if constexpr (requires { o.scheme; })
         if (c.solver == "wcsph-verlet") o.scheme = decltype(o.scheme)::verlet;
@@ -242,6 +245,12 @@ std::vector<Config> grid(bool reduced) {
                     c.cfl = cfl;
                     out.push_back(c);
                 }
+                if (solver == "isph") {  // the dam_break driver's ISPH choice (docs/benchmarks.md, session 24)
+                    Config c = base;
+                    c.cfl = 0.8;
+                    c.pressure_cfl = 0.6;
+                    out.push_back(c);
+                }
             }
             if (!reduced) {  // the paper's fixed dt, at the coarsest resolution (20,000-35,000 steps)
                 Config c = base;
@@ -304,7 +313,7 @@ int main(int argc, char** argv) {
         const auto csv_path = std::filesystem::path(out_dir) / "accuracy_vs_cost.csv";
         std::ofstream csv(csv_path);
         csv << "problem,solver,kernel,h_over_dx,resolution,ppe_tolerance,pressure,dt,scalar,threads,finished,error,wall_s,steps,"
-               "particles,ppe_iterations_mean,failure,removed,cfl\n";
+               "particles,ppe_iterations_mean,failure,removed,cfl,pressure_cfl\n";
         std::size_t k = 0;
         for (const Config& c : configs) {
             const Outcome r = run_config(c, experiment);
@@ -312,7 +321,8 @@ int main(int argc, char** argv) {
             std::snprintf(results, sizeof results, "%d,%d,%.6g,%.6g,%zu,%zu,%.4g,", shoal::max_threads(), r.finished ? 1 : 0, r.error,
                           r.wall_s, r.steps, r.particles, r.ppe_iterations_mean);
             std::ostringstream line;
-            line << row_prefix(c) << results << csv_text(r.failure) << ',' << r.removed << ',' << c.cfl;
+            line << row_prefix(c) << results << csv_text(r.failure) << ',' << r.removed << ',' << c.cfl << ',';
+            if (c.solver.starts_with("isph")) line << c.pressure_cfl.value_or(shoal::ConsistentISPH<2>::Options{}.pressure_cfl);
             csv << line.str() << '\n' << std::flush;
             std::fprintf(stderr, "[%zu/%zu] %s\n", ++k, configs.size(), line.str().c_str());
         }

@@ -26,7 +26,7 @@ print(run.stderr)
 if run.returncode != 0:
     sys.exit(f"accuracy_vs_cost --grid reduced exited {run.returncode}")
 header = ("problem,solver,kernel,h_over_dx,resolution,ppe_tolerance,pressure,dt,scalar,threads,finished,error,wall_s,"
-          "steps,particles,ppe_iterations_mean,failure,removed,cfl")
+          "steps,particles,ppe_iterations_mean,failure,removed,cfl,pressure_cfl")
 lines = (out / "accuracy_vs_cost.csv").read_text().splitlines()
 if lines[0] != header:
     failures.append(f"CSV header {lines[0]!r}")

@@ -34,6 +34,8 @@ def label(r):
     parts.append("dt " + r["dt"])
     if r["dt"] == "adaptive" and r.get("cfl", "0.2") != "0.2":  # the adaptive dt's Courant number, when not the default
         parts.append("CFL " + r["cfl"])
+    if r.get("pressure_cfl", "") not in ("", "0.4"):  # ISPH's pressure limit, when not the library's
+        parts.append("C_p " + r["pressure_cfl"])
     parts.append(r["scalar"])
     return ", ".join(parts)
 

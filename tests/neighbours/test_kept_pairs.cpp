@@ -68,6 +68,15 @@ void check_kept_pairs() {
         CHECK_FALSE(kept.pairs_kept());
         CHECK(sweeps(kept, x.size()) == sweeps(searched, x.size()));
     }
+    // Packed closer (about 1.8x the neighbours): every particle outgrows the room its previous
+    // count left it, and its pairs go to the end of the store.
+    kept.update(x, /*keep_pairs=*/true);
+    for (auto& p : x) p *= 0.75;
+    searched.update(x);
+    kept.update(x, /*keep_pairs=*/true);
+    const auto a = sweeps(searched, x.size());
+    CHECK(std::get<0>(a).size() > 18 * x.size());
+    CHECK(a == sweeps(kept, x.size()));
 }
 
 }  // namespace

@@ -101,10 +101,7 @@ public:
     [[nodiscard]] bool pairs_kept() const { return pairs_kept_; }
     /// \brief The number of neighbours of particle i.
     [[nodiscard]] std::size_t neighbour_count(std::size_t i) const {
-        if (pairs_kept_) return pair_start_[i + 1] - pair_start_[i];
-        std::size_t count = 0;
-        search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
-        return count;
+        return pairs_kept_ ? pair_count_[i] : count_neighbours(i);
     }
 
     /// \brief Refuses two particles closer than `min_distance` (coincident particles: the pair
@@ -139,7 +136,7 @@ public:
     template <class F>
     void for_each_neighbour(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k)
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k)
                 f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], std::sqrt(pair_r2_[k]), pair_grad_[k]);
             return;
         }
@@ -153,7 +150,7 @@ public:
     template <class F>
     void for_each_neighbour_r2(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
             return;
         }
         search_.for_each_neighbour(i, f);
@@ -205,41 +202,75 @@ public:
     }
 
 private:
-    // Two sweeps of the search: the counts (then their prefix sums), then the pairs themselves.
+    // One sweep of the search writes each particle's pairs into the room the previous update's
+    // count left it (that count + `pair_slack`). A particle with more neighbours than its room
+    // (rare: a particle gains neighbours a few at a time) is searched again after the sweep and
+    // its pairs appended at the end, in particle order, so the layout does not depend on the
+    // thread count. The first update, or a new particle count, counts the neighbours first.
     void keep_neighbour_pairs(std::size_t n) {
+        if (pair_count_.size() != n) {
+            pair_count_.assign(n, 0);
+            parallel_for(n, [&](std::size_t i) { pair_count_[i] = count_neighbours(i); });
+        }
         pair_start_.resize(n + 1);
-        pair_start_[0] = 0;
+        std::size_t room = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            pair_start_[i] = room;
+            room += pair_count_[i] + pair_slack;
+        }
+        pair_start_[n] = room;
+        resize_pairs(room);
+        pair_overflow_.assign(n, 0);
         parallel_for(n, [&](std::size_t i) {
-            std::size_t count = 0;
-            search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
-            pair_start_[i + 1] = count;
+            const std::size_t count = store_pairs(i, pair_start_[i], pair_start_[i + 1]);
+            pair_count_[i] = count;
+            pair_overflow_[i] = count > pair_start_[i + 1] - pair_start_[i];
         });
-        for (std::size_t i = 0; i < n; ++i) pair_start_[i + 1] += pair_start_[i];
-        const std::size_t pairs = pair_start_[n];
-        pair_j_.resize(pairs);
-        pair_r2_.resize(pairs);
-        pair_rij_.resize(pairs);
-        pair_grad_.resize(pairs);
-        parallel_for(n, [&](std::size_t i) {
-            std::size_t k = pair_start_[i];
-            search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!pair_overflow_[i]) continue;
+            pair_start_[i] = room;
+            room += pair_count_[i];
+            resize_pairs(room);
+            store_pairs(i, pair_start_[i], room);
+        }
+        pairs_kept_ = true;
+    }
+    [[nodiscard]] std::size_t count_neighbours(std::size_t i) const {
+        std::size_t count = 0;
+        search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
+        return count;
+    }
+    // Writes particle i's pairs into slots [first, end) as far as they fit; returns how many it has.
+    std::size_t store_pairs(std::size_t i, std::size_t first, std::size_t end) {
+        std::size_t k = first;
+        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
+            if (k < end) {
                 pair_j_[k] = static_cast<std::uint32_t>(j);
                 pair_r2_[k] = r2;
                 pair_rij_[k] = rij;
                 pair_grad_[k] = kernel_.gradW(rij, std::sqrt(r2), h_);
-                ++k;
-            });
+            }
+            ++k;
         });
-        pairs_kept_ = true;
+        return k - first;
+    }
+    void resize_pairs(std::size_t size) {
+        pair_j_.resize(size);
+        pair_r2_.resize(size);
+        pair_rij_.resize(size);
+        pair_grad_.resize(size);
     }
 
+    static constexpr std::size_t pair_slack = 4;  // room for neighbours a particle gains in one update
     Scalar h_;
     KernelT kernel_{};
     NeighboursT search_;
     bool built_ = false;
-    // The kept pairs (update with keep_pairs): particle i's are [pair_start_[i], pair_start_[i + 1]).
+    // The kept pairs (update with keep_pairs): particle i's are the pair_count_[i] slots from
+    // pair_start_[i] (its room runs to pair_start_[i + 1] unless it overflowed).
     bool pairs_kept_ = false;
-    std::vector<std::size_t> pair_start_;
+    std::vector<std::size_t> pair_start_, pair_count_;
+    std::vector<unsigned char> pair_overflow_;
     std::vector<std::uint32_t> pair_j_;
     std::vector<Scalar> pair_r2_;
     std::vector<vec_type> pair_rij_, pair_grad_;
