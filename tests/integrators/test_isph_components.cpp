@@ -231,6 +231,37 @@ TEST_CASE("ISPH: a reused preconditioner or multigrid hierarchy gives the same f
     CHECK(dp_kept < 1e-4);
 }
 
+// Options::keep_neighbour_pairs changes where the sweeps read their neighbours, not what they
+// read: the collapse of a column with walls, contacts and consistent rows, bit for bit.
+TEST_CASE("ISPH: keeping the neighbour pairs gives the same flow bit for bit", "[isph]") {
+    using Solver = shoal::ConsistentISPH<2, double, shoal::CubicSpline>;
+    const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
+    auto run = [&](bool keep) {
+        Solver::Options o;
+        shoal::configure_dam_break(o, 0.025, tank);
+        o.keep_neighbour_pairs = keep;
+        Solver::state_type state;
+        auto solver = shoal::make_dam_break<Solver>(state, o, tank);
+        for (int k = 0; k < 60; ++k) solver.step(state, 2e-3);
+        return state;
+    };
+    const auto kept = run(true), searched = run(false);
+    const auto& a = kept.particles;
+    const auto& b = searched.particles;
+    REQUIRE(a.size() == b.size());
+    std::size_t differing = 0;
+    double moved = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        differing += a[shoal::field::position][i] != b[shoal::field::position][i] || a[shoal::field::velocity][i] != b[shoal::field::velocity][i] ||
+                     a[shoal::field::pressure][i] != b[shoal::field::pressure][i];
+        moved = std::max(moved, static_cast<double>(a[shoal::field::velocity][i].norm()));
+    }
+    std::printf("60 ISPH steps with and without kept neighbour pairs: %zu of %zu particles differ in position, velocity or pressure "
+                "(tol 0); fastest particle %.3f m/s\n", differing, a.size(), moved);
+    CHECK(moved > 0.3);  // the column is collapsing: the flow is not trivially still
+    CHECK(differing == 0);
+}
+
 TEST_CASE("ISPH in float: the pressure solve in double converges and follows the double run", "[isph][pressure]") {
     const shoal::DamBreakGeometry tank{.column_width = 0.25, .column_height = 0.5, .tank_length = 1.0, .tank_height = 0.75};
     constexpr int steps = 40;

@@ -85,7 +85,8 @@ public:
     /// search's order), and the sweeps below read them instead of searching and evaluating the
     /// kernel gradient again, until the next update: the same values in the same order, so the
     /// sums are bit-identical. For solvers that sweep the same positions many times (an ISPH step
-    /// sweeps r* about a dozen times); it costs (4 + 2 Dim + 1) scalars per neighbour pair.
+    /// sweeps r* about a dozen times). It costs a 32-bit index and 1 + 2 Dim scalars per pair,
+    /// with room for `pair_slack` more pairs per particle.
     void update(std::span<const vec_type> x, bool keep_pairs = false) {
         if (!built_) {
             search_.build(x, support_radius<KernelT>(h_));
@@ -150,7 +151,8 @@ public:
     template <class F>
     void for_each_neighbour_r2(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k)
+                f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
             return;
         }
         search_.for_each_neighbour(i, f);

@@ -125,6 +125,15 @@ public:
         /// 0.4-1.6 m, dx = 0.005-0.02 m), a limit that the body-force one (0.25 sqrt(h/g)) misses
         /// at fine dx; 0.4 keeps a margin.
         double pressure_cfl = 0.4;
+        /// Keep the neighbour pairs at r* (`Neighbourhood::update(x, true)`), which the dozen
+        /// sweeps of the step's second half then read instead of searching again (bit-identical).
+        /// They cost a 32-bit index and 1 + 2 Dim scalars per pair. Measured (docs/benchmarks.md,
+        /// session 24): the 2D dam break (cubic, about 20 pairs per particle, 0.9 kB) is 1.3x
+        /// faster; a 3D column (quintic, 48,896 particles) takes the same time per step as with
+        /// session 23's store of the consistent rows' gradients alone, and 1.31 GB against 0.83 GB.
+        /// Off: each sweep searches and evaluates the kernel gradient again, the consistent rows'
+        /// two-ring sums included (that 3D column: 0.79 GB, 2.2x the step time).
+        bool keep_neighbour_pairs = true;
         void validate() const {
             sph.validate();
             PhaseTable<Rheology>{rheology, sph.rho0}.validate();
@@ -234,7 +243,7 @@ public:
         for (std::size_t i = 0; i < n; ++i)
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
         move_boundaries(x, x_old, state.time, dt_in);
-        hood_.update(x, /*keep_pairs=*/true);  // the rest of the step sweeps r* a dozen times
+        hood_.update(x, options_.keep_neighbour_pairs);  // the rest of the step sweeps r* a dozen times
         density(m, rho);
         // MorrisLaplacian: the walls' share of rho* is taken at r(t): the wall rows of the
         // pressure system already carry the wall-normal motion (Neumann data), so the source
@@ -634,8 +643,8 @@ private:
     // ConsistentLaplacian::droplet_size: a cluster of fluid particles closed under the kernel
     // support (no other fluid and no wall in reach of any member) with fewer than droplet_size
     // members is a splash droplet: droplet_ = 1, P = 0. Its members have fewer than droplet_size - 1
-    // neighbours each (neighbour_count_), so only such particles seed
-    // a search, and one with more ends it: the bulk costs nothing. A droplet need not be flagged
+    // neighbours each (neighbour_count_), so only such particles seed a search, and one with more
+    // ends it: the bulk costs nothing. A droplet need not be flagged
     // as free surface: a clump of four particles 0.3 dx apart in a splash (dam break, dx = 0.02 m,
     // t = 0.83 s) has more than the reference density, and its 4 x 4 block was singular to
     // round-off (the sparse LU's solutions reached 1e20). Serial, in particle order: deterministic.
@@ -727,7 +736,8 @@ private:
         const Scalar weight = Scalar(1) - lambda;
         const vec_type d_i = weight * div_self_[i];
         // The neighbours and kernel gradients of a (fluid) particle's gradient row, from the pairs
-        // the neighbourhood kept at r*: a two-ring row evaluates no kernel.
+        // the neighbourhood kept at r* (Options::keep_neighbour_pairs): a two-ring row then
+        // evaluates no kernel.
         auto for_each_in_gradient_row = [&](std::size_t of, auto&& f) {
             hood_.for_each_neighbour(of, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) { f(j, g); });
         };
