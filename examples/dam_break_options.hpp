@@ -36,7 +36,7 @@ struct Options : examples::RunControl {
 // The default Courant number. ISPH: 0.8, four times the library's 0.2, with the pressure limit
 // at 0.6 (the library's 0.4; a still tank goes unstable above 0.69-0.76). Measured on this dam
 // break (open tank, cubic, 1 s) against 0.4 and 0.4: the same front against Martin & Moyce to
-// 0.7 % at dx = 0.05, 0.02 and 0.01 m, in 0.53-0.62 of the steps and 0.55 of the wall time
+// 0.7 % at dx = 0.05, 0.02 and 0.01 m, in 0.53-0.62 of the steps and 0.55-0.58 of the wall time
 // (docs/benchmarks.md, session 24). WCSPH: the library's acoustic 0.2.
 inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.8 : 0.2); }
 
