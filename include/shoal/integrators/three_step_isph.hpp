@@ -493,9 +493,6 @@ private:
                     });
                 consistent_rows_[i] = near;
             });
-            neighbour_count_.assign(n, 0);
-            for (std::size_t i = 0; i < n; ++i)
-                if (is_fluid_[i]) neighbour_count_[i] = static_cast<std::uint32_t>(hood_.neighbour_count(i));
             flag_droplets();
         }
         if constexpr (Source::needs_velocity_divergence) {
@@ -643,16 +640,17 @@ private:
     // ConsistentLaplacian::droplet_size: a cluster of fluid particles closed under the kernel
     // support (no other fluid and no wall in reach of any member) with fewer than droplet_size
     // members is a splash droplet: droplet_ = 1, P = 0. Its members have fewer than droplet_size - 1
-    // neighbours each (neighbour_count_), so only such particles seed a search, and one with more
-    // ends it: the bulk costs nothing. A droplet need not be flagged
-    // as free surface: a clump of four particles 0.3 dx apart in a splash (dam break, dx = 0.02 m,
-    // t = 0.83 s) has more than the reference density, and its 4 x 4 block was singular to
-    // round-off (the sparse LU's solutions reached 1e20). Serial, in particle order: deterministic.
+    // neighbours each (`Neighbourhood::neighbour_count`, from the kept pairs), so only such
+    // particles seed a search, and one with more ends it: the bulk costs nothing. A droplet need
+    // not be flagged as free surface: a clump of four particles 0.3 dx apart in a splash (dam
+    // break, dx = 0.02 m, t = 0.83 s) has more than the reference density, and its 4 x 4 block
+    // was singular to round-off (the sparse LU's solutions reached 1e20). Serial, in particle
+    // order: deterministic.
     void flag_droplets() {
-        const std::size_t n = neighbour_count_.size();
+        const std::size_t n = is_fluid_.size();
         droplet_.assign(n, 0);
         const auto limit = static_cast<std::size_t>(options_.laplacian.droplet_size);
-        auto small = [&](std::size_t i) { return is_fluid_[i] && neighbour_count_[i] + 1 < limit; };
+        auto small = [&](std::size_t i) { return is_fluid_[i] && hood_.neighbour_count(i) + 1 < limit; };
         auto& cluster = droplet_cluster_;
         for (std::size_t seed = 0; seed < n; ++seed) {
             if (!small(seed) || droplet_[seed]) continue;
@@ -672,7 +670,7 @@ private:
         }
         const int sparse = options_.laplacian.splash_neighbours;
         for (std::size_t i = 0; i < n; ++i)
-            if (is_fluid_[i] && static_cast<int>(neighbour_count_[i]) <= sparse) droplet_[i] = 1;
+            if (is_fluid_[i] && static_cast<int>(hood_.neighbour_count(i)) <= sparse) droplet_[i] = 1;
     }
 
     // b_k -= sum_f V_f b_f / sum_f V_f over the fluid unknowns but the pinned one (V_f = m_f / rho*_f).
@@ -793,7 +791,6 @@ private:
     std::vector<unsigned char> wall_released_, consistent_rows_, truncated_, band_seed_, droplet_, wall_contact_;
     std::size_t last_wall_contacts_ = 0;
     std::vector<std::size_t> droplet_cluster_;
-    std::vector<std::uint32_t> neighbour_count_;
     std::vector<std::size_t> particle_of_;
 };
 
