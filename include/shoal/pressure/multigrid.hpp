@@ -68,38 +68,65 @@ public:
     int sweeps = 1;
     int max_levels = 12;
 
-    AggregationAMG& compute(const matrix_type& A) { return compute(matrix_type(A)); }
-    /// The same, taking the matrix over as the finest level's (no copy of it).
+    AggregationAMG& compute(const matrix_type& A) {
+        matrix_type copy = A;
+        return compute(std::move(copy));
+    }
+    /// The same, taking the matrix over as the finest level's (no copy of it; A is left empty).
     AggregationAMG& compute(matrix_type&& A) {
-        levels_.clear();
-        info_ = Eigen::Success;
-        matrix_type current = std::move(A);
-        double theta = strength;
-        for (int l = 0; l < max_levels; ++l) {
-            Level level;
-            level.A = std::move(current);
-            level.inv_diag = level.A.diagonal().cwiseInverse();
-            if (!level.inv_diag.allFinite()) {
-                info_ = Eigen::NumericalIssue;
-                return *this;
-            }
-            const auto n = level.A.rows();
-            int aggregates = 0;
-            std::vector<int> agg;
-            if (n > coarse_size && l + 1 < max_levels) agg = aggregate(level.A, theta, aggregates);
-            if (agg.empty() || aggregates >= n * 9 / 10) {  // small enough, or no longer coarsening
-                levels_.push_back(std::move(level));         // the coarsest level: a direct solve, no omega
-                break;
-            }
-            level.omega = S(4) / (S(3) * lambda_max(level.A, level.inv_diag));
-            level.P = smoothed_prolongator(level, agg, aggregates);
-            level.R = level.P.transpose();
-            current = level.R * (level.A * level.P);
-            levels_.push_back(std::move(level));
-            theta *= 0.5;
+        if (set_finest(std::move(A))) {
+            aggregate_finest();
+            finish(finest_coarsens() ? finest_lambda() : S(1));
         }
-        coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));
         return *this;
+    }
+
+    /// `compute` in parts, for a caller that runs the finest level's spectral estimate on a
+    /// second thread beside its aggregation (`BasicSurfaceBlockAMG`): `set_finest(A)`, then
+    /// `aggregate_finest()` and `finest_lambda()` (which only read the finest level, and may run
+    /// concurrently), then `finish(lambda)`. The hierarchy is the one `compute` builds, bit for
+    /// bit. `set_finest` returns false (info() NumericalIssue) when a diagonal entry is zero.
+    /// (Eigen 3.4's SparseMatrix has no move constructor or move assignment: `std::move` of one
+    /// copies it, so the levels are built in place and matrices change hands by `swap`.)
+    bool set_finest(matrix_type&& A) {
+        levels_.clear();
+        levels_.reserve(static_cast<std::size_t>(max_levels));  // no reallocation: a Level's copy is deep
+        finest_agg_.clear();
+        finest_aggregates_ = 0;
+        info_ = Eigen::Success;
+        Level& finest = levels_.emplace_back();
+        finest.A.swap(A);
+        return invert_diagonal(finest);
+    }
+    void aggregate_finest() {
+        const matrix_type& A = levels_.front().A;
+        if (A.rows() > coarse_size && max_levels > 1) finest_agg_ = aggregate(A, strength, finest_aggregates_);
+    }
+    /// lambda_max(D^-1 A) of the finest level, as `finish` wants it.
+    S finest_lambda() const { return lambda_max(levels_.front().A, levels_.front().inv_diag); }
+    /// Whether the finest level is coarsened (after `aggregate_finest`); if not, `finish` ignores
+    /// the estimate.
+    bool finest_coarsens() const { return coarsens(levels_.front(), finest_agg_, finest_aggregates_); }
+    void finish(S finest_lambda) {
+        if (info_ != Eigen::Success) return;
+        std::vector<int> agg = std::move(finest_agg_);
+        int aggregates = finest_aggregates_;
+        double theta = strength;
+        for (std::size_t l = 0; coarsens(levels_[l], agg, aggregates); ++l) {
+            Level& level = levels_[l];
+            level.omega = S(4) / (S(3) * (l == 0 ? finest_lambda : lambda_max(level.A, level.inv_diag)));
+            smoothed_prolongator(level, agg, aggregates, level.P);
+            level.R = level.P.transpose();
+            Level& coarse = levels_.emplace_back();
+            coarse.A = level.R * (level.A * level.P);
+            if (!invert_diagonal(coarse)) return;
+            theta *= 0.5;
+            agg.clear();
+            aggregates = 0;
+            if (coarse.A.rows() > coarse_size && levels_.size() < static_cast<std::size_t>(max_levels))
+                agg = aggregate(coarse.A, theta, aggregates);
+        }
+        coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));  // the coarsest level: a direct solve
     }
 
     /// Keeps the hierarchy (prolongators, coarse operators, coarse LU) and replaces only the
@@ -109,8 +136,8 @@ public:
         if (levels_.size() < 2 || info_ != Eigen::Success || A.rows() != levels_.front().A.rows()) return false;
         vector_type inv_diag = A.diagonal().cwiseInverse();
         if (!inv_diag.allFinite()) return false;
-        levels_.front().A = std::move(A);
-        levels_.front().inv_diag = std::move(inv_diag);
+        levels_.front().A.swap(A);
+        levels_.front().inv_diag.swap(inv_diag);
         return true;
     }
 
@@ -210,16 +237,47 @@ private:
         return agg;
     }
 
-    static matrix_type smoothed_prolongator(const Level& level, const std::vector<int>& agg, int aggregates) {
-        std::vector<Eigen::Triplet<S>> t;
-        t.reserve(agg.size());
-        for (std::size_t i = 0; i < agg.size(); ++i) t.emplace_back(static_cast<int>(i), agg[i], S(1));
-        matrix_type P0(level.A.rows(), aggregates);
-        P0.setFromTriplets(t.begin(), t.end());
-        matrix_type AP0 = level.A * P0;
-        matrix_type P = P0 - (level.omega * level.inv_diag).asDiagonal() * AP0;
-        P.prune(S(0));
-        return P;
+    // P = P0 - omega D^-1 (A P0), row by row: row i of A P0 holds, for each aggregate a, the sum
+    // of a_ij over the j in row i with agg[j] = a (summed in column order, as Eigen's product of
+    // the two would). Exact zeros are dropped.
+    static void smoothed_prolongator(const Level& level, const std::vector<int>& agg, int aggregates, matrix_type& P) {
+        const matrix_type& A = level.A;
+        const auto n = static_cast<int>(A.rows());
+        std::vector<int> slot(static_cast<std::size_t>(aggregates), -1), columns;
+        std::vector<S> sums;
+        P.resize(n, aggregates);
+        P.reserve(A.nonZeros() / 4 + n);
+        for (int i = 0; i < n; ++i) {
+            columns.clear();
+            sums.clear();
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
+                const int a = agg[static_cast<std::size_t>(it.col())];
+                int& at = slot[static_cast<std::size_t>(a)];
+                if (at < 0) {
+                    at = static_cast<int>(columns.size());
+                    columns.push_back(a);
+                    sums.push_back(it.value());
+                } else {
+                    sums[static_cast<std::size_t>(at)] += it.value();
+                }
+            }
+            const int own = agg[static_cast<std::size_t>(i)];
+            if (slot[static_cast<std::size_t>(own)] < 0) {  // a row that does not reach its own aggregate
+                slot[static_cast<std::size_t>(own)] = static_cast<int>(columns.size());
+                columns.push_back(own);
+                sums.push_back(S(0));
+            }
+            const S scale = level.omega * level.inv_diag[i];
+            std::sort(columns.begin(), columns.end());
+            P.startVec(i);
+            for (const int a : columns) {
+                int& at = slot[static_cast<std::size_t>(a)];
+                const S value = (a == own ? S(1) : S(0)) - scale * sums[static_cast<std::size_t>(at)];
+                at = -1;
+                if (value != S(0)) P.insertBack(i, a) = value;
+            }
+        }
+        P.finalize();
     }
 
     void cycle(std::size_t l, const vector_type& b, vector_type& x) const {
@@ -236,7 +294,20 @@ private:
         for (int s = 0; s < sweeps; ++s) x += L.omega * L.inv_diag.cwiseProduct(b - L.A * x);
     }
 
+    // A level is coarsened when it was aggregated (it is larger than coarse_size) and the
+    // aggregates are fewer than 9/10 of its unknowns.
+    static bool coarsens(const Level& level, const std::vector<int>& agg, int aggregates) {
+        return !agg.empty() && aggregates < level.A.rows() * 9 / 10;
+    }
+    bool invert_diagonal(Level& level) {
+        level.inv_diag = level.A.diagonal().cwiseInverse();
+        if (!level.inv_diag.allFinite()) info_ = Eigen::NumericalIssue;
+        return info_ == Eigen::Success;
+    }
+
     std::vector<Level> levels_;
+    std::vector<int> finest_agg_;  // aggregate_finest's result, for finish
+    int finest_aggregates_ = 0;
     Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> coarse_;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
@@ -400,28 +471,6 @@ public:
             info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
-        // The surrogate M: each block row's positive off-diagonals, and those smaller than
-        // surrogate_drop x its largest, lumped onto its diagonal.
-        matrix_type M = A;
-        for (int i = 0; i < n; ++i) {
-            if (!in_block[static_cast<std::size_t>(i)]) continue;
-            S lumped = 0, largest = 0;
-            S* diagonal = nullptr;
-            if (surrogate_drop > 0)
-                for (typename matrix_type::InnerIterator it(M, i); it; ++it)
-                    if (it.col() != i) largest = std::max(largest, std::abs(it.value()));
-            const S weak = static_cast<S>(surrogate_drop) * largest;
-            for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
-                if (it.col() == i)
-                    diagonal = &it.valueRef();
-                else if (it.value() > S(0) || -it.value() < weak) {
-                    lumped += it.value();
-                    it.valueRef() = S(0);
-                }
-            }
-            *diagonal += lumped;
-        }
-        M.prune(S(0));
         block_.clear();
         std::vector<int> position(static_cast<std::size_t>(n), -1);
         for (int i = 0; i < n; ++i)
@@ -429,29 +478,30 @@ public:
                 position[static_cast<std::size_t>(i)] = static_cast<int>(block_.size());
                 block_.push_back(i);
             }
+        // The set-up in three rounds of two independent tasks, side by side where there are two
+        // threads: (1) the surrogate | the copy of A that solve uses and the block's matrix;
+        // (2) the finest level's aggregation | its spectral estimate; (3) the rest of the
+        // hierarchy | the block's LU. Measured on the dam break's PPE (a/dx = 100, 20,924
+        // unknowns, block 3,259; docs/benchmarks.md, session 25), one thread: 4.5 | 3.1 ms,
+        // 4.5 | 5.7 ms, 19 | 20 ms. A kept hierarchy (hierarchy_reuse) skips (2) and the first
+        // task of (3).
+        matrix_type M;
+        Eigen::SparseMatrix<S> B;
+        side_by_side([&] { surrogate(A, in_block, M); },
+                     [&] {
+                         A_ = A;
+                         if (!block_.empty()) block_matrix(A, position, B);
+                     });
+        const bool keep = hierarchy_age_ < hierarchy_reuse && amg_.refresh_finest(std::move(M));
+        const bool fresh = !keep && amg_.set_finest(std::move(M));
+        S lambda = 1;
+        side_by_side([&] { if (fresh) amg_.aggregate_finest(); },
+                     [&] { if (fresh) lambda = amg_.finest_lambda(); });
         bool block_ok = true;
-        // Independent set-ups, one per thread when there are two. The block's LU is the shorter
-        // of the two (dam break, dx = 0.02 m, 2 threads: 2.9 s against 4.6 s over the second), so
-        // its section also gathers the block's matrix and keeps the copy of A that solve uses.
-        const int threads = std::min(2, max_threads());
-        SHOAL_OMP(parallel sections num_threads(threads))
-        {
-            SHOAL_OMP(section)
-            {
-                const bool keep = hierarchy_age_ < hierarchy_reuse && amg_.refresh_finest(std::move(M));
-                if (!keep) {
-                    amg_.compute(std::move(M));
-                    hierarchy_age_ = 0;
-                }
-                ++hierarchy_age_;
-                hierarchy_kept_ = keep;
-            }
-            SHOAL_OMP(section)
-            {
-                A_ = A;
-                if (!block_.empty()) block_ok = lu_.compute(block_matrix(A, position));
-            }
-        }
+        side_by_side([&] { if (fresh) amg_.finish(lambda); },
+                     [&] { if (!block_.empty()) block_ok = lu_.compute(B); });
+        hierarchy_age_ = keep ? hierarchy_age_ + 1 : 1;
+        hierarchy_kept_ = keep;
         info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
         return *this;
     }
@@ -478,16 +528,62 @@ public:
     bool hierarchy_kept() const { return hierarchy_kept_; }
 
 private:
+    // The surrogate M of A: each block row's positive off-diagonals, and those smaller than
+    // surrogate_drop x its largest, lumped onto its diagonal.
+    // (Results are written into an argument: Eigen 3.4's SparseMatrix has no move assignment.)
+    void surrogate(const matrix_type& A, const std::vector<unsigned char>& in_block, matrix_type& M) const {
+        M = A;
+        for (int i = 0; i < static_cast<int>(M.rows()); ++i) {
+            if (!in_block[static_cast<std::size_t>(i)]) continue;
+            S lumped = 0, largest = 0;
+            S* diagonal = nullptr;
+            if (surrogate_drop > 0)
+                for (typename matrix_type::InnerIterator it(M, i); it; ++it)
+                    if (it.col() != i) largest = std::max(largest, std::abs(it.value()));
+            const S weak = static_cast<S>(surrogate_drop) * largest;
+            for (typename matrix_type::InnerIterator it(M, i); it; ++it) {
+                if (it.col() == i)
+                    diagonal = &it.valueRef();
+                else if (it.value() > S(0) || -it.value() < weak) {
+                    lumped += it.value();
+                    it.valueRef() = S(0);
+                }
+            }
+            *diagonal += lumped;
+        }
+        M.prune(S(0));
+    }
+
+    // first() and second() on two threads where there are two, else one after the other.
+    template <class First, class Second>
+    static void side_by_side(First&& first, Second&& second) {
+        SHOAL_OMP(parallel sections num_threads(std::min(2, max_threads())))
+        {
+            SHOAL_OMP(section)
+            {
+                first();
+            }
+            SHOAL_OMP(section)
+            {
+                second();
+            }
+        }
+    }
+
     // The block's rows and columns of A (position: an unknown's place in the block, -1 outside).
-    Eigen::SparseMatrix<S> block_matrix(const matrix_type& A, const std::vector<int>& position) const {
-        std::vector<Eigen::Triplet<S>> t;
-        for (std::size_t k = 0; k < block_.size(); ++k)
+    // Positions increase with the unknown's index, so a row of A visited in column order gives
+    // the block's columns in order: the rows are written as they are read, then stored by column.
+    void block_matrix(const matrix_type& A, const std::vector<int>& position, Eigen::SparseMatrix<S>& B) const {
+        const auto size = static_cast<Eigen::Index>(block_.size());
+        matrix_type rows(size, size);
+        rows.reserve(A.nonZeros() * size / std::max<Eigen::Index>(A.rows(), 1) + size);
+        for (std::size_t k = 0; k < block_.size(); ++k) {
+            rows.startVec(static_cast<Eigen::Index>(k));
             for (typename matrix_type::InnerIterator it(A, block_[k]); it; ++it)
-                if (position[static_cast<std::size_t>(it.col())] >= 0)
-                    t.emplace_back(static_cast<int>(k), position[static_cast<std::size_t>(it.col())], it.value());
-        Eigen::SparseMatrix<S> B(static_cast<Eigen::Index>(block_.size()), static_cast<Eigen::Index>(block_.size()));
-        B.setFromTriplets(t.begin(), t.end());
-        return B;
+                if (const int at = position[static_cast<std::size_t>(it.col())]; at >= 0) rows.insertBack(static_cast<Eigen::Index>(k), at) = it.value();
+        }
+        rows.finalize();
+        B = rows;
     }
 
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
