@@ -35,50 +35,52 @@
 
 namespace shoal {
 
-/// \brief Storage that `assemble_csr` reuses from one call to the next (its per-thread entry
+/// \brief Storage that `assemble_csr` reuses from one call to the next (its per-chunk entry
 /// buffers keep their capacity), so a solver that assembles every step neither reallocates nor
 /// copies them as they grow.
 template <class S>
 struct CsrScratch {
     std::vector<std::vector<std::pair<int, S>>> buffer;
     std::vector<int> count;
-    std::vector<std::size_t> first_row;
 };
 
 /// \brief Assembles the sparse matrix (CSR, row-major) from a row visitor, in parallel.
 ///
-/// One visit per row (a row of ConsistentLaplacian costs a two-ring neighbour sum): each thread
-/// takes a contiguous range of rows into its own buffer, and the buffers are copied into place in
-/// row order, so the matrix does not depend on the thread count.
+/// One visit per row. The rows are taken in chunks of `csr_rows_per_chunk`, dealt to the threads
+/// as they come free, each chunk into its own buffer, and the buffers are copied into place in
+/// row order: the matrix does not depend on the thread count or on which thread took a chunk.
+/// (An even split of the rows between the threads left one waiting: a row of
+/// ConsistentLaplacian's, a two-ring sum next to the free surface, costs about 20 Morris rows,
+/// and those rows lie together. Dam break, a/dx = 100, 2 threads: the two halves took 7.2 and
+/// 9.6 ms.)
+inline constexpr std::size_t csr_rows_per_chunk = 256;
+
 template <class S, class RowVisitor>
 void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, CsrScratch<S>& scratch) {
     auto& count = scratch.count;
     count.assign(n + 1, 0);
-    const int threads = max_threads();
+    const std::size_t chunks = (n + csr_rows_per_chunk - 1) / csr_rows_per_chunk;
     auto& buffer = scratch.buffer;
-    buffer.resize(static_cast<std::size_t>(threads));
-    for (auto& entries : buffer) entries.clear();
-    auto& first_row = scratch.first_row;
-    first_row.assign(static_cast<std::size_t>(threads) + 1, n);
-    SHOAL_OMP(parallel num_threads(threads))
-    {
-        int t = 0, used = 1;
-#if defined(_OPENMP)
-        t = omp_get_thread_num();
-        used = omp_get_num_threads();
-#endif
-        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(used);
-        const std::size_t end = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(used);
-        first_row[static_cast<std::size_t>(t)] = begin;
-        auto& entries = buffer[static_cast<std::size_t>(t)];
+    if (buffer.size() < chunks) buffer.resize(chunks);
+    const auto chunk_count = static_cast<std::ptrdiff_t>(chunks);
+    SHOAL_OMP(parallel for schedule(dynamic, 1))
+    for (std::ptrdiff_t c = 0; c < chunk_count; ++c) {
+        auto& entries = buffer[static_cast<std::size_t>(c)];
+        entries.clear();
+        const std::size_t begin = static_cast<std::size_t>(c) * csr_rows_per_chunk, end = std::min(n, begin + csr_rows_per_chunk);
         for (std::size_t k = begin; k < end; ++k) {
             const std::size_t row_start = entries.size();
             row(k, [&](std::size_t col, S v) { entries.emplace_back(static_cast<int>(col), v); });
-            // Eigen wants sorted column indices within a row (stable: equal columns keep their order).
-            // A row emitted in column order (ConsistentLaplacian's merged rows) is left as it is.
-            const auto first = entries.begin() + static_cast<std::ptrdiff_t>(row_start);
-            auto by_column = [](const auto& a, const auto& b) { return a.first < b.first; };
-            if (!std::is_sorted(first, entries.end(), by_column)) std::stable_sort(first, entries.end(), by_column);
+            // Eigen wants sorted column indices within a row. A row emitted in column order
+            // (ConsistentLaplacian's merged rows) is left as it is; the others, a few dozen
+            // entries in the neighbour search's order, by insertion (stable: equal columns keep
+            // their order; std::stable_sort allocated a buffer for every row).
+            for (std::size_t next = row_start + 1; next < entries.size(); ++next) {
+                const auto entry = entries[next];
+                std::size_t to = next;
+                for (; to > row_start && entries[to - 1].first > entry.first; --to) entries[to] = entries[to - 1];
+                entries[to] = entry;
+            }
             count[k + 1] = static_cast<int>(entries.size() - row_start);
         }
     }
@@ -88,13 +90,10 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
     std::copy(count.begin(), count.end(), A.outerIndexPtr());
     int* inner = A.innerIndexPtr();
     S* value = A.valuePtr();
-    const auto buffers = static_cast<std::ptrdiff_t>(buffer.size());
     SHOAL_OMP(parallel for schedule(static))
-    for (std::ptrdiff_t t = 0; t < buffers; ++t) {
-        const auto& entries = buffer[static_cast<std::size_t>(t)];
-        if (entries.empty()) continue;
-        std::size_t at = static_cast<std::size_t>(count[first_row[static_cast<std::size_t>(t)]]);
-        for (const auto& [col, v] : entries) {
+    for (std::ptrdiff_t c = 0; c < chunk_count; ++c) {
+        auto at = static_cast<std::size_t>(count[static_cast<std::size_t>(c) * csr_rows_per_chunk]);
+        for (const auto& [col, v] : buffer[static_cast<std::size_t>(c)]) {
             inner[at] = col;
             value[at] = v;
             ++at;
