@@ -81,12 +81,16 @@ public:
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return search_.domain(); }
 
     /// \brief Re-bins the particles at positions x. With `keep_pairs`, it also stores every
-    /// particle's neighbours as the search finds them (index, r_ij, r_ij^2 and grad W_ij, in the
-    /// search's order), and the sweeps below read them instead of searching and evaluating the
-    /// kernel gradient again, until the next update: the same values in the same order, so the
-    /// sums are bit-identical. For solvers that sweep the same positions many times (an ISPH step
-    /// sweeps r* about a dozen times). It costs a 32-bit index and 1 + 2 Dim scalars per pair,
-    /// with room for `pair_slack` more pairs per particle.
+    /// particle's neighbours as the search finds them, in the search's order: the index j and the
+    /// kernel's radial factor F(r) = (dW/dr) / r, with a copy of the positions. The sweeps below
+    /// then read them instead of searching and evaluating the kernel again, until the next
+    /// update, with r_ij recomputed from the copy as the search computes it and grad W_ij =
+    /// F r_ij as `RadialKernel::gradW` forms it: the same values in the same order, so the sums
+    /// are bit-identical. For solvers that sweep the same positions many times (an ISPH step
+    /// sweeps r* about a dozen times). It costs a 32-bit index and one scalar per pair, with room
+    /// for `pair_slack` more pairs per particle. (Storing r_ij, r_ij^2 and grad W as well, 1 + 2 Dim
+    /// scalars, made the store's sweep memory-bound: dam break, a/dx = 100, one thread, 10.5 ms
+    /// of a 135 ms ISPH step; docs/benchmarks.md, session 25.)
     void update(std::span<const vec_type> x, bool keep_pairs = false) {
         if (!built_) {
             search_.build(x, support_radius<KernelT>(h_));
@@ -95,7 +99,7 @@ public:
             search_.update(x);
         }
         pairs_kept_ = false;
-        if (keep_pairs) keep_neighbour_pairs(x.size());
+        if (keep_pairs) keep_neighbour_pairs(x);
     }
 
     /// \brief Whether the last update kept the neighbour pairs.
@@ -137,8 +141,12 @@ public:
     template <class F>
     void for_each_neighbour(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k)
-                f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], std::sqrt(pair_r2_[k]), pair_grad_[k]);
+            const vec_type xi = kept_x_[i];
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
+                const std::size_t j = pair_j_[k];
+                const vec_type rij = kept_rij(xi, j);
+                f(j, rij, std::sqrt(rij.squaredNorm()), vec_type(pair_factor_[k] * rij));
+            }
             return;
         }
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
@@ -151,8 +159,12 @@ public:
     template <class F>
     void for_each_neighbour_r2(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k)
-                f(static_cast<std::size_t>(pair_j_[k]), pair_rij_[k], pair_r2_[k]);
+            const vec_type xi = kept_x_[i];
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
+                const std::size_t j = pair_j_[k];
+                const vec_type rij = kept_rij(xi, j);
+                f(j, rij, rij.squaredNorm());
+            }
             return;
         }
         search_.for_each_neighbour(i, f);
@@ -209,7 +221,10 @@ private:
     // (rare: a particle gains neighbours a few at a time) is searched again after the sweep and
     // its pairs appended at the end, in particle order, so the layout does not depend on the
     // thread count. The first update, or a new particle count, counts the neighbours first.
-    void keep_neighbour_pairs(std::size_t n) {
+    void keep_neighbour_pairs(std::span<const vec_type> x) {
+        const std::size_t n = x.size();
+        kept_x_.assign(x.begin(), x.end());
+        periodic_ = domain().any_periodic();
         if (pair_count_.size() != n) {
             pair_count_.assign(n, 0);
             parallel_for(n, [&](std::size_t i) { pair_count_[i] = count_neighbours(i); });
@@ -237,6 +252,10 @@ private:
         }
         pairs_kept_ = true;
     }
+    // r_ij = x_i - x_j of a kept pair as the search computes it (the minimum image on periodic axes).
+    [[nodiscard]] vec_type kept_rij(const vec_type& xi, std::size_t j) const {
+        return periodic_ ? domain().displacement(xi, kept_x_[j]) : vec_type(xi - kept_x_[j]);
+    }
     [[nodiscard]] std::size_t count_neighbours(std::size_t i) const {
         std::size_t count = 0;
         search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
@@ -245,12 +264,11 @@ private:
     // Writes particle i's pairs into slots [first, end) as far as they fit; returns how many it has.
     std::size_t store_pairs(std::size_t i, std::size_t first, std::size_t end) {
         std::size_t k = first;
-        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
+        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
             if (k < end) {
+                const Scalar r = std::sqrt(r2);
                 pair_j_[k] = static_cast<std::uint32_t>(j);
-                pair_r2_[k] = r2;
-                pair_rij_[k] = rij;
-                pair_grad_[k] = kernel_.gradW(rij, std::sqrt(r2), h_);
+                pair_factor_[k] = r > Scalar(0) ? kernel_.dWdr(r, h_) / r : Scalar(0);  // RadialKernel::gradW's factor
             }
             ++k;
         });
@@ -258,9 +276,7 @@ private:
     }
     void resize_pairs(std::size_t size) {
         pair_j_.resize(size);
-        pair_r2_.resize(size);
-        pair_rij_.resize(size);
-        pair_grad_.resize(size);
+        pair_factor_.resize(size);
     }
 
     static constexpr std::size_t pair_slack = 4;  // room for neighbours a particle gains in one update
@@ -274,8 +290,9 @@ private:
     std::vector<std::size_t> pair_start_, pair_count_;
     std::vector<unsigned char> pair_overflow_;
     std::vector<std::uint32_t> pair_j_;
-    std::vector<Scalar> pair_r2_;
-    std::vector<vec_type> pair_rij_, pair_grad_;
+    std::vector<Scalar> pair_factor_;
+    std::vector<vec_type> kept_x_;  // the positions of the update that kept the pairs
+    bool periodic_ = false;
 };
 
 /// \brief Wall particles seen from the fluid (Adami, Hu & Adams 2012, J. Comput. Phys. 231):
