@@ -127,12 +127,12 @@ public:
         double pressure_cfl = 0.4;
         /// Keep the neighbour pairs at r* (`Neighbourhood::update(x, true)`), which the dozen
         /// sweeps of the step's second half then read instead of searching again (bit-identical).
-        /// They cost a 32-bit index and 1 + 2 Dim scalars per pair. Measured (docs/benchmarks.md,
-        /// session 24): the 2D dam break (cubic, about 20 pairs per particle, 0.9 kB) is 1.3x
-        /// faster; a 3D column (quintic, 48,896 particles) takes the same time per step as with
-        /// session 23's store of the consistent rows' gradients alone, and 1.31 GB against 0.83 GB.
-        /// Off: each sweep searches and evaluates the kernel gradient again, the consistent rows'
-        /// two-ring sums included (that 3D column: 0.79 GB, 2.2x the step time).
+        /// They cost a 32-bit index and one scalar per pair. Measured (docs/benchmarks.md,
+        /// sessions 24 and 25): the 2D dam break is 1.3x faster; a 3D column (quintic, 48,896
+        /// particles, 2 threads) takes 1.64 s per step and 0.71 GB (session 24's store, with r_ij,
+        /// r_ij^2 and grad W per pair: 1.86 s, 1.15 GB). Off: each sweep searches and evaluates the
+        /// kernel gradient again, the consistent rows' two-ring sums included (that 3D column:
+        /// 2.64 s per step, 0.65 GB).
         bool keep_neighbour_pairs = true;
         void validate() const {
             sph.validate();
