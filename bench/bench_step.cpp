@@ -7,7 +7,8 @@
 //
 // Counters:  particle_steps_per_s        all particles (fluid + walls) x steps / wall second
 //            fluid_particle_steps_per_s  fluid particles only
-//            ppe_iterations, ppe_share   ISPH: Krylov iterations per step, share of the step's
+//            ppe_iterations, ppe_share   ISPH: Krylov iterations per step (GMRES, ConsistentISPH's:
+//                                        preconditioner applications; BiCGSTAB: two each), share of the step's
 //                                        wall time in the pressure step (assembly + solve)
 //            ppe_factorisations          ISPH: preconditioners built per step (1: every step;
 //                                        below 1 when a factor is reused, --ppe-refactor-every)
@@ -50,6 +51,12 @@ using StandardSPH = shoal::WCSPH<D, S>;
 template <int D, class S>
 using ValidatedISPHWithILUT =
     shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, shoal::MorrisViscosity, shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>>;
+
+// The validated composition with BiCGSTAB instead of its GMRES (session 25), for an A/B of the
+// Krylov method.
+template <int D, class S>
+using ValidatedISPHWithBiCGSTAB = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, shoal::MorrisViscosity,
+                                                        shoal::EigenBiCGSTAB<shoal::SurfaceBlockAMG>>;
 
 // WCSPH with Verlet time stepping (one rate evaluation per step instead of the symplectic two).
 template <int D, class S>
@@ -171,6 +178,7 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHWithILUT<2, double>)->Name("ILUT/ValidatedISPH")->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHWithBiCGSTAB<2, double>)->Name("BiCGSTAB/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>, 10)->Name("ReusedFactor10/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<3, double>)->Apply(resolution_3d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<3, double>)->Apply(resolution_3d);

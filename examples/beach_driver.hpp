@@ -92,6 +92,7 @@ void configure(typename Solver::Options& o, const Options& opt) {
     }
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
+    if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
 }
 
 template <class Solver>

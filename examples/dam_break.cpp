@@ -48,6 +48,7 @@ int simulate(const Options& opt) {
     if constexpr (requires { so.pressure_cfl; }) so.pressure_cfl = opt.pressure_cfl;
     if constexpr (requires { so.pressure.refactor_every; }) so.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { so.pressure.hierarchy_reuse; }) so.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
+    if constexpr (requires { so.pressure; }) examples::apply_krylov(opt, so.pressure);
     if constexpr (requires { so.wall_contact.clearance; }) so.wall_contact.clearance = opt.wall_clearance;
     if constexpr (requires { so.shifting.coefficient; }) so.shifting.coefficient = opt.shifting;
     if constexpr (requires { so.wall_contact.pair_clearance; }) so.wall_contact.pair_clearance = opt.pair_clearance;
@@ -114,7 +115,7 @@ int with_kernel(const Options& opt) {
     // clumps particles and a clump took 2.6e7 Pa), and Fickian shifting, off unless --shifting A > 0
     // (experimental). docs/isph_status.md, session 18.
     using Consistent = shoal::ConsistentISPH<2, double, Kernel, shoal::Newtonian, shoal::MorrisViscosity,
-                                             shoal::EigenBiCGSTAB<shoal::SurfaceBlockAMG>, shoal::WallCollision, shoal::FickianShifting>;
+                                             shoal::RestartedGMRES<shoal::SurfaceBlockAMG>, shoal::WallCollision, shoal::FickianShifting>;
     return simulate<Kernel, Consistent>(opt);
 }
 

@@ -13,11 +13,13 @@ struct RunControl {
     int threads = 0;              // OpenMP threads (0: all)
     int ppe_refactor_every = 1;   // ISPH: pressure solves one preconditioner set-up serves
     int ppe_hierarchy_reuse = shoal::EigenBiCGSTAB<>{}.hierarchy_reuse;  // ISPH: set-ups one multigrid hierarchy serves
+    std::string ppe_krylov = "auto";  // ISPH: the Krylov method (auto: the composition's own)
     double checkpoint_every = 0;  // simulated s between checkpoints (0: only on SIGINT/SIGTERM)
     std::string restart;          // checkpoint to continue from (empty: a fresh start)
 };
 
-// Adds --threads, --ppe-refactor-every, --ppe-hierarchy-reuse, --checkpoint-every (at most `longest_run` s) and --restart.
+// Adds --threads, --ppe-refactor-every, --ppe-hierarchy-reuse, --ppe-krylov, --checkpoint-every (at most
+// `longest_run` s) and --restart.
 inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunControl& rc, double longest_run) {
     return cli.integer("threads", rc.threads, "OpenMP threads (0: all)", 0, 1024)
         .integer("ppe-refactor-every", rc.ppe_refactor_every,
@@ -26,9 +28,22 @@ inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunContr
                  "ISPH: pressure set-ups one multigrid hierarchy serves (1: a new one every step; above 1 a restart agrees with "
                  "the uninterrupted run to the solver's tolerance, not bit for bit)",
                  1, 1000)
+        .choice("ppe-krylov", rc.ppe_krylov,
+                "ISPH: the pressure solve's Krylov method: gmres, bicgstab, or auto (the composition's own: gmres with the multigrid "
+                "preconditioner of the consistent operator, bicgstab otherwise)",
+                {"auto", "gmres", "bicgstab"})
         .number("checkpoint-every", rc.checkpoint_every, "simulated s between checkpoints OUT/checkpoint.bin (0: only on SIGINT/SIGTERM)",
                 0.0, longest_run)
         .text("restart", rc.restart, "continue from this checkpoint (give the same options as the run that wrote it)");
+}
+
+// Sets the pressure solver's Krylov method from --ppe-krylov (auto leaves the composition's own).
+template <class PressureSolver>
+void apply_krylov(const RunControl& rc, PressureSolver& pressure) {
+    if constexpr (requires { pressure.method; }) {
+        if (rc.ppe_krylov == "gmres") pressure.method = shoal::Krylov::gmres;
+        if (rc.ppe_krylov == "bicgstab") pressure.method = shoal::Krylov::bicgstab;
+    }
 }
 
 }  // namespace examples

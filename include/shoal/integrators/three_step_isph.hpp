@@ -68,7 +68,7 @@ namespace shoal {
 /// \tparam Rheology        viscosity law (Newtonian), or `Phases<Laws...>` for several materials
 ///                         (rheology/phases.hpp: two-phase sums only when there are two phases)
 /// \tparam PressureSolver  EigenBiCGSTAB<Eigen::IncompleteLUT> (assembled; see eigen_solver.hpp for why ILUT),
-///                         EigenBiCGSTAB<SurfaceBlockAMG> (multigrid; ConsistentISPH's), EigenBiCGSTAB<> (Jacobi)
+///                         RestartedGMRES<SurfaceBlockAMG> (multigrid; ConsistentISPH's), EigenBiCGSTAB<> (Jacobi)
 ///                         or JacobiRelaxation (explicit)
 /// \tparam Viscous         StressDivergence (the paper's eq. 5), MorrisViscosity, or ImplicitMorrisViscosity
 ///                         (backward Euler: no viscous time-step limit)
@@ -808,9 +808,10 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// flags above, the quintic spline (with the cubic spline the square starting lattice
 /// collapses under load within about 0.5 s; see the status page) and the Morris viscous form
 /// (the paper's stress divergence leaves odd-even velocity modes undamped). The pressure system is
-/// solved by BiCGSTAB with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
+/// solved with `SurfaceBlockAMG` (pressure/multigrid.hpp), built for its two-ring rows,
 /// by default (`PressureSolver`; in 3D `SurfaceRowsAMG`, whose exact block leaves the rows'
-/// neighbours out). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
+/// neighbours out), with GMRES, which needs fewer applications of it than BiCGSTAB
+/// (pressure/eigen_solver.hpp). `WallCollision` (boundary/wall_contact.hpp) keeps fast fluid
 /// out of the wall particles: without it, a dam break's run-up ends inside the far wall's first
 /// particle layer and the pressure rows there lose their consistency (docs/isph_status.md).
 /// `Shifting`: NoShifting by default (every validation figure); FickianShifting is experimental
@@ -818,7 +819,7 @@ using ConsistentSurface = std::conditional_t<(phase_count_v<Rheology> > 1), Posi
 /// at dx = 0.01 m uses instead is `WallCollision::pair_clearance`; docs/isph_status.md, session 18).
 template <int Dim, class Scalar = double, template <int, class> class KernelT = QuinticSpline, class Rheology = Newtonian,
           class Viscous = MorrisViscosity,
-          class PressureSolver = std::conditional_t<Dim == 3, EigenBiCGSTAB<SurfaceRowsAMG>, EigenBiCGSTAB<SurfaceBlockAMG>>,
+          class PressureSolver = std::conditional_t<Dim == 3, RestartedGMRES<SurfaceRowsAMG>, RestartedGMRES<SurfaceBlockAMG>>,
           class WallContact = WallCollision, class Shifting = NoShifting>
 using ConsistentISPH = ThreeStepISPH<Dim, Scalar, KernelT, CellList, Rheology, PressureSolver, Viscous,
                                      StabilisedSource, ConsistentSurface<Rheology>, Shifting, ConsistentLaplacian, WallContact>;

@@ -17,7 +17,7 @@ namespace shoal {
 
 /// \brief What a pressure solve did.
 struct SolveReport {
-    int iterations = 0;       ///< Krylov iterations or relaxation sweeps
+    int iterations = 0;       ///< Krylov iterations (GMRES: preconditioner applications) or relaxation sweeps
     double residual = 0.0;    ///< final |b - A p| / |b| (0 when b = 0)
     bool converged = true;    ///< residual below the solver's tolerance (always true for fixed sweeps)
     std::size_t unknowns = 0;

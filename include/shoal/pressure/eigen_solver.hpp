@@ -32,6 +32,7 @@
 #include "shoal/core/errors.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/pressure/concepts.hpp"
+#include "shoal/pressure/gmres.hpp"
 
 namespace shoal {
 
@@ -108,9 +109,22 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
     assemble_csr<S>(n, std::forward<RowVisitor>(row), A, scratch);
 }
 
-/// \brief Pressure solver: assemble, then Eigen's BiCGSTAB with preconditioner `Precond`.
+/// \brief The Krylov method of `KrylovSolver`: Eigen's BiCGSTAB, or restarted GMRES with right
+/// preconditioning (pressure/gmres.hpp).
+enum class Krylov { bicgstab, gmres };
+
+/// \brief Pressure solver: assemble, then a Krylov method (`method`: BiCGSTAB or GMRES) with
+/// preconditioner `Precond`. Use it as `EigenBiCGSTAB<Precond>` or `RestartedGMRES<Precond>`
+/// (the same solver; the alias sets the default method, which `method` may change at run time).
 /// \tparam Precond an Eigen preconditioner template (DiagonalPreconditioner, IncompleteLUT), or
 ///                 AggregationAMG / SurfaceBlockAMG (pressure/multigrid.hpp)
+///
+/// Which method: GMRES applies the preconditioner once per iteration, BiCGSTAB twice, and GMRES
+/// stops at the first application that meets the tolerance. With a multigrid preconditioner (a
+/// few applications per solve) GMRES takes fewer: the dam break at dx = 0.01 m (ConsistentISPH,
+/// SurfaceBlockAMG, 2 threads; docs/benchmarks.md, session 25) 8.97 applications per solve against
+/// BiCGSTAB's 10.7, the second 62.2 s against 66.7 s, the same front. With a weak preconditioner
+/// (Jacobi: 50-170 BiCGSTAB iterations) GMRES(`restart`) restarts and BiCGSTAB stays the choice.
 ///
 /// Reusing the preconditioner (`refactor_every` > 1): the particles move little in a step, so
 /// one step's incomplete factorisation still preconditions the next steps' matrices well; it
@@ -119,11 +133,15 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
 /// same tolerance either way; only the iterates differ, so a run restarted from a checkpoint
 /// (which starts with a fresh factor) then agrees with the uninterrupted run to the solver's
 /// tolerance, not bit for bit. With the default 1 every solve factorises its own matrix.
-template <template <class...> class Precond = Eigen::DiagonalPreconditioner>
-struct EigenBiCGSTAB {
+template <template <class...> class Precond = Eigen::DiagonalPreconditioner, Krylov DefaultMethod = Krylov::bicgstab>
+struct KrylovSolver {
     static constexpr bool is_iterative_krylov = true;
+    Krylov method = DefaultMethod;
+    /// GMRES: applications of the preconditioner between restarts (the Krylov basis holds up to
+    /// twice this many vectors).
+    int restart = 30;
     double tolerance = 1e-6;     ///< relative residual |b - A p| / |b|
-    int max_iterations = 2000;
+    int max_iterations = 2000;   ///< BiCGSTAB: iterations; GMRES: preconditioner applications
     /// IncompleteLUT only (Saad 1994, Numer. Linear Algebra Appl. 1): entries below
     /// drop_tolerance x the row's norm are dropped, and each factor row keeps at most
     /// fill_factor x (the matrix's mean non-zeros per row) entries.
@@ -141,6 +159,8 @@ struct EigenBiCGSTAB {
     void validate() const {
         require_in_range("tolerance", tolerance, 1e-14, 0.5);
         if (max_iterations < 1) throw_invalid("max_iterations", max_iterations, "integer >= 1");
+        if (method != Krylov::bicgstab && method != Krylov::gmres) throw_invalid("method", static_cast<int>(method), "Krylov::bicgstab or Krylov::gmres");
+        if (restart < 1) throw_invalid("restart", restart, "integer >= 1");
         require_in_range("drop_tolerance", drop_tolerance, 0.0, 1.0);
         if (fill_factor < 1) throw_invalid("fill_factor", fill_factor, "integer >= 1");
         if (refactor_every < 1) throw_invalid("refactor_every", refactor_every, "integer >= 1");
@@ -247,10 +267,15 @@ private:
             return;
         }
         ++factor.uses;
-        Eigen::Index iterations = max_iterations;
-        S estimate = static_cast<S>(tolerance);
-        Eigen::internal::bicgstab(A, b, x, *factor.preconditioner, iterations, estimate);
-        report.iterations = static_cast<int>(iterations);
+        if (method == Krylov::gmres) {
+            double estimate = 0;
+            report.iterations = gmres(A, b, x, *factor.preconditioner, tolerance, max_iterations, restart, estimate);
+        } else {
+            Eigen::Index iterations = max_iterations;
+            S estimate = static_cast<S>(tolerance);
+            Eigen::internal::bicgstab(A, b, x, *factor.preconditioner, iterations, estimate);
+            report.iterations = static_cast<int>(iterations);
+        }
         const S bnorm = b.norm();
         const Eigen::Matrix<S, Eigen::Dynamic, 1> r = b - A * x;
         report.residual = bnorm > S(0) ? static_cast<double>(r.norm() / bnorm) : 0.0;
@@ -260,5 +285,12 @@ private:
 
     std::tuple<Factor<float>, Factor<double>> factors_;
 };
+
+/// \brief `KrylovSolver` with Eigen's BiCGSTAB (the default method).
+template <template <class...> class Precond = Eigen::DiagonalPreconditioner>
+using EigenBiCGSTAB = KrylovSolver<Precond, Krylov::bicgstab>;
+/// \brief `KrylovSolver` with restarted, right-preconditioned GMRES (pressure/gmres.hpp).
+template <template <class...> class Precond = Eigen::DiagonalPreconditioner>
+using RestartedGMRES = KrylovSolver<Precond, Krylov::gmres>;
 
 }  // namespace shoal
