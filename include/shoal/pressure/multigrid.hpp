@@ -179,7 +179,7 @@ private:
     // left as filled (an entry strong both ways appears twice).
     static std::vector<int> aggregate(const matrix_type& A, double theta, int& count) {
         const int n = static_cast<int>(A.rows());
-        const vector_type d = A.diagonal().cwiseAbs();
+        const vector_type root = A.diagonal().cwiseAbs().cwiseSqrt();  // |a_ij| >= theta sqrt|a_ii| sqrt|a_jj|: no root per entry
         // Each entry's strength, once; then the symmetrised graph in CSR (both directions).
         std::vector<unsigned char> is_strong(static_cast<std::size_t>(A.nonZeros()));
         std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
@@ -187,7 +187,7 @@ private:
         for (int i = 0; i < n; ++i)
             for (typename matrix_type::InnerIterator it(A, i); it; ++it, ++e) {
                 const int j = static_cast<int>(it.col());
-                is_strong[e] = j != i && std::abs(it.value()) >= theta * std::sqrt(d[i] * d[j]);
+                is_strong[e] = j != i && std::abs(it.value()) >= theta * root[i] * root[j];
                 if (is_strong[e]) {
                     ++start[static_cast<std::size_t>(i) + 1];
                     ++start[static_cast<std::size_t>(j) + 1];
