@@ -102,7 +102,7 @@ TEST_CASE("KrylovSolver: GMRES and BiCGSTAB give the same pressure to the tolera
     CHECK(r_gmres.converged);
     CHECK(r_bicgstab.converged);
     CHECK(difference <= 1e-6);
-    CHECK(r_gmres.iterations <= 2 * r_bicgstab.iterations);
+    CHECK(r_gmres.iterations < 2 * r_bicgstab.iterations);
     // The method can be switched at run time.
     gmres.method = shoal::Krylov::bicgstab;
     Vector x = Vector::Zero(A.rows());

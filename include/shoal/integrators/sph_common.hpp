@@ -86,7 +86,8 @@ public:
     /// then read them instead of searching and evaluating the kernel again, until the next
     /// update, with r_ij recomputed from the copy as the search computes it and grad W_ij =
     /// F r_ij as `RadialKernel::gradW` forms it: the same values in the same order, so the sums
-    /// are bit-identical. For solvers that sweep the same positions many times (an ISPH step
+    /// are bit-identical (for a user kernel whose gradW rounds differently, equal to rounding).
+    /// For solvers that sweep the same positions many times (an ISPH step
     /// sweeps r* about a dozen times). It costs a 32-bit index and one scalar per pair, with room
     /// for `pair_slack` more pairs per particle. (Storing r_ij, r_ij^2 and grad W as well, 1 + 2 Dim
     /// scalars, made the store's sweep memory-bound: dam break, a/dx = 100, one thread, 10.5 ms

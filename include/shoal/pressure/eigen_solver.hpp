@@ -124,7 +124,8 @@ enum class Krylov { bicgstab, gmres };
 /// few applications per solve) GMRES takes fewer: the dam break at dx = 0.01 m (ConsistentISPH,
 /// SurfaceBlockAMG, 2 threads; docs/benchmarks.md, session 25) 8.97 applications per solve against
 /// BiCGSTAB's 10.7, the second 62.2 s against 66.7 s, the same front. With a weak preconditioner
-/// (Jacobi: 50-170 BiCGSTAB iterations) GMRES(`restart`) restarts and BiCGSTAB stays the choice.
+/// (Jacobi: 50-170 BiCGSTAB iterations) GMRES would restart every `restart` applications and
+/// lose the space it built; BiCGSTAB stays the default there (not measured on the PPE).
 ///
 /// Reusing the preconditioner (`refactor_every` > 1): the particles move little in a step, so
 /// one step's incomplete factorisation still preconditions the next steps' matrices well; it

@@ -483,8 +483,8 @@ public:
         // (2) the finest level's aggregation | its spectral estimate; (3) the rest of the
         // hierarchy | the block's LU. Measured on the dam break's PPE (a/dx = 100, 20,924
         // unknowns, block 3,259; docs/benchmarks.md, session 25), one thread: 4.3 | 3.0 ms,
-        // 3.9 | 5.1 ms, 21 | 18 ms. A kept hierarchy (hierarchy_reuse) skips (2) and the first
-        // task of (3).
+        // 3.9 | 5.1 ms (the aggregation 2.0 ms since its roots are taken per row), 21 | 18 ms. A
+        // kept hierarchy (hierarchy_reuse) skips (2) and the first task of (3).
         matrix_type M;
         Eigen::SparseMatrix<S> B;
         side_by_side([&] { surrogate(A, in_block, M); },
