@@ -117,7 +117,7 @@ void check_outflow_run(const char* label) {
     shoal::read_checkpoint(file, resumed, shoal::checkpoint_signature<Solver>());
     REQUIRE(fluid_count(resumed.particles) == fluid - 1);
     shoal::run(solver_resumed, resumed, quiet(t_end), [](const auto&) {});
-    CHECK(shoal_test::identical_states(resumed, state, file.parent_path()));
+    CHECK(shoal_test::identical_states(resumed, state, file.parent_path(), "outflow_restart"));
 }
 
 // A solver that has a domain but cannot be told of removals (no particles_removed).

@@ -43,8 +43,8 @@ typename Solver::state_type dam_break(const typename Solver::Options& o) {
 
 // Every particle field of two states, byte for byte.
 template <class State>
-bool identical(const State& a, const State& b) {
-    return shoal_test::identical_states(a, b, fs::temp_directory_path() / "shoal_test_checkpoint");
+bool identical(const State& a, const State& b, const std::string& tag) {
+    return shoal_test::identical_states(a, b, fs::temp_directory_path() / "shoal_test_checkpoint", tag);
 }
 
 shoal::RunOptions run_to(double t_end, const fs::path& checkpoint = {}) {
@@ -90,15 +90,15 @@ void check_restart(const char* label, typename Solver::Options o) {
     const double t_half = first.time;
     typename Solver::state_type resumed;
     shoal::read_checkpoint(file, resumed, shoal::checkpoint_signature<Solver>());
-    CHECK(identical(resumed, first));
+    CHECK(identical(resumed, first, label));
     {
         Solver solver(o);
         shoal::run(solver, resumed, run_to(t_end), [](const auto&) {});
     }
     std::printf("%s: restarted at t = %.2f s (step %zu), at t = %.2f s after %zu steps: %s\n", label, t_half, first.step,
-                whole.time, whole.step, identical(resumed, whole) ? "bit-identical" : "DIFFERENT");
+                whole.time, whole.step, identical(resumed, whole, label) ? "bit-identical" : "DIFFERENT");
     CHECK(resumed.step == whole.step);
-    CHECK(identical(resumed, whole));
+    CHECK(identical(resumed, whole, label));
 }
 
 }  // namespace
@@ -149,7 +149,7 @@ TEST_CASE("bad checkpoints are refused with a clear error", "[io][checkpoint]") 
     SECTION("it reads back when nothing is wrong") {
         Solver::state_type back;
         shoal::read_checkpoint(good, back, signature);
-        CHECK(identical(back, state));
+        CHECK(identical(back, state, "read_back"));
     }
     SECTION("missing file") { refused(scratch("none.ckp"), "cannot open", signature); }
     SECTION("not a checkpoint") {
