@@ -73,7 +73,7 @@ class Neighbourhood {
 public:
     using vec_type = Vec<Scalar, Dim>;
 
-    Neighbourhood(Scalar h, Domain<Dim, Scalar> domain) : h_(h), search_(domain) {}
+    Neighbourhood(Scalar h, Domain<Dim, Scalar> domain) : h_(h), search_(domain), periodic_(domain.any_periodic()) {}
 
     [[nodiscard]] Scalar h() const { return h_; }
     [[nodiscard]] const KernelT& kernel() const { return kernel_; }
@@ -225,7 +225,6 @@ private:
     void keep_neighbour_pairs(std::span<const vec_type> x) {
         const std::size_t n = x.size();
         kept_x_.assign(x.begin(), x.end());
-        periodic_ = domain().any_periodic();
         if (pair_count_.size() != n) {
             pair_count_.assign(n, 0);
             parallel_for(n, [&](std::size_t i) { pair_count_[i] = count_neighbours(i); });
@@ -284,6 +283,7 @@ private:
     Scalar h_;
     KernelT kernel_{};
     NeighboursT search_;
+    bool periodic_;  // the domain has a periodic axis (kept_rij then takes the minimum image)
     bool built_ = false;
     // The kept pairs (update with keep_pairs): particle i's are the pair_count_[i] slots from
     // pair_start_[i] (its room runs to pair_start_[i + 1] unless it overflowed).
@@ -293,7 +293,6 @@ private:
     std::vector<std::uint32_t> pair_j_;
     std::vector<Scalar> pair_factor_;
     std::vector<vec_type> kept_x_;  // the positions of the update that kept the pairs
-    bool periodic_ = false;
 };
 
 /// \brief Wall particles seen from the fluid (Adami, Hu & Adams 2012, J. Comput. Phys. 231):
