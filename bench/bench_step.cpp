@@ -58,6 +58,11 @@ template <int D, class S>
 using ValidatedISPHWithBiCGSTAB = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, shoal::MorrisViscosity,
                                                         shoal::EigenBiCGSTAB<shoal::SurfaceBlockAMG>>;
 
+// The validated composition with the cubic spline (the paper's kernel, and the dam_break
+// driver's default): support 2h against the quintic's 3h, so about half the pairs per particle.
+template <int D, class S>
+using ValidatedISPHCubic = shoal::ConsistentISPH<D, S, shoal::CubicSpline>;
+
 // WCSPH with Verlet time stepping (one rate evaluation per step instead of the symplectic two).
 template <int D, class S>
 struct VerletSPH : shoal::WCSPH<D, S> {
@@ -177,6 +182,8 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, VerletSPH<2, float>)->Name("Verlet/StandardS
 BENCHMARK_TEMPLATE(BM_DamBreakStep, PaperISPH<2, double>)->Args({50, 1})->Args({50, 2})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, float>)->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHCubic<2, double>)->Name("Cubic/ValidatedISPH<2, double>")->Apply(resolutions_2d);
+BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHCubic<2, float>)->Name("Cubic/ValidatedISPH<2, float>")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHWithILUT<2, double>)->Name("ILUT/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPHWithBiCGSTAB<2, double>)->Name("BiCGSTAB/ValidatedISPH")->Apply(resolutions_2d);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>, 10)->Name("ReusedFactor10/ValidatedISPH")->Apply(resolutions_2d);

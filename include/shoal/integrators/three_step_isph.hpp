@@ -355,6 +355,7 @@ private:
         accel_.assign(n, vec_type::Zero());
         viscous_velocity_.assign(n, vec_type::Zero());
         divergence_.assign(n, Scalar(0));
+        wall_row_scale_.assign(n, Scalar(1));
         grad_self_.assign(n, vec_type::Zero());
         div_self_.assign(n, vec_type::Zero());
         unknown_of_.assign(n, -1);
@@ -537,6 +538,24 @@ private:
                 div_self_[i] = d;
             });
         }
+        // A wall row, P_w - sum_f (W_wf / sum W) P_f = its hydrostatic term, is multiplied by the
+        // diagonal that a Morris row would have at the wall particle (the same sum as the fluid
+        // rows', over its neighbours): the solution is the same, but the wall rows then weigh as
+        // much as the fluid rows in the relative residual and in the multigrid's coarse operators.
+        // Unscaled (diagonal 1, against the fluid rows' mean 24 at dx = 0.01 m and 99 at 0.005 m,
+        // cubic spline: it grows as 1/h^2), the Galerkin products all but ignored the wall rows:
+        // on the cubic-spline dam
+        // break at a/dx = 200 (81,209 unknowns) SurfaceBlockAMG's V-cycle multiplied the residual
+        // by 89 and GMRES did not converge in 2000 applications; scaled, it took 7 (a/dx = 100:
+        // 6 against 8; docs/benchmarks.md, session 26).
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (is_fluid_[i] || !(walls_.weight_sum[i] > Scalar(0))) return;
+            Scalar diag = 0;
+            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
+                diag += morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
+            });
+            wall_row_scale_[i] = diag > Scalar(0) && std::isfinite(diag) ? diag : Scalar(1);
+        });
         vector_x b, x;
         for (int round = 0;; ++round) {
             particle_of_.clear();
@@ -568,7 +587,7 @@ private:
                 const std::size_t i = particle_of_[k];
                 b[static_cast<Eigen::Index>(k)] = k == pinned ? Scalar(0)
                                                   : is_fluid_[i] ? -options_.source(rho_force_[i], rho0_[i], divergence_[i], dt)
-                                                                 : walls_.hydrostatic[i];
+                                                                 : wall_row_scale_[i] * walls_.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
             }
             // Pinned (closed) systems: the Neumann problem has a solution only if the fluid's
@@ -577,7 +596,7 @@ private:
             // be relieved in a closed box, and left in the source it drains into the pinned
             // particle (rho 1200 within 45 steps). Its volume-weighted mean is removed.
             if (pinned < nu) remove_mean_source(m, b, pinned);
-            // Row k: fluid -> -(PPE Laplacian); wall -> P_w - sum_f (W_wf / sum W) P_f.
+            // Row k: fluid -> -(PPE Laplacian); wall -> s_w (P_w - sum_f (W_wf / sum W) P_f), s_w its scale.
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
                 if (k == pinned) {
@@ -599,8 +618,9 @@ private:
                     });
                     emit(k, diag);
                 } else {
-                    emit(k, Scalar(1));
-                    const Scalar inv = Scalar(1) / walls_.weight_sum[i];
+                    const Scalar scale = wall_row_scale_[i];
+                    emit(k, scale);
+                    const Scalar inv = scale / walls_.weight_sum[i];
                     hood_.for_each_neighbour_r2(i, [&](std::size_t f, const vec_type&, Scalar r2) {
                         if (is_fluid_[f] && unknown_of_[f] >= 0)
                             emit(static_cast<std::size_t>(unknown_of_[f]), -kernel.W(std::sqrt(r2), h) * inv);
@@ -784,7 +804,7 @@ private:
     SolveReport last_solve_, last_viscous_solve_;
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
-    std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_;
+    std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_, wall_row_scale_;
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;

@@ -50,7 +50,8 @@ namespace shoal {
 /// Set-up per level: strong couplings |a_ij| >= theta sqrt(|a_ii a_jj|) (theta = `strength`,
 /// halved on each coarser level), greedy aggregation of a node with its strong neighbours,
 /// piecewise-constant tentative prolongator P0, smoothed P = (I - omega D^-1 A) P0 with
-/// omega = 4 / (3 lambda_max(D^-1 A)), restriction R = P^T, coarse operator R A P; the coarsest
+/// omega = 4 / (3 lambda_max(D^-1 A)) (on the finest level lambda_max is bounded by Gershgorin's
+/// theorem, elsewhere estimated), restriction R = P^T, coarse operator R A P; the coarsest
 /// level (at most `coarse_size` unknowns) is solved by dense LU. Application: one V-cycle with
 /// `sweeps` damped-Jacobi sweeps before and after each coarse correction, from a zero guess
 /// (a fixed linear operator, as a Krylov preconditioner must be).
@@ -115,7 +116,11 @@ public:
         for (std::size_t l = 0; coarsens(levels_[l], agg, aggregates); ++l) {
             Level& level = levels_[l];
             level.omega = S(4) / (S(3) * (l == 0 ? finest_lambda : lambda_max(level.A, level.inv_diag)));
-            smoothed_prolongator(level, agg, aggregates, level.P);
+            // The finest prolongator is smoothed with omega from an upper bound of lambda_max
+            // (Gershgorin's), as Vanek, Mandel & Brezina's analysis assumes; the power estimate is
+            // low there, and an over-relaxed P spoils every coarser level (see gershgorin_bound).
+            const S prolongator_omega = l == 0 ? S(4) / (S(3) * gershgorin_bound(level.A, level.inv_diag)) : level.omega;
+            smoothed_prolongator(level, prolongator_omega, agg, aggregates, level.P);
             level.R = level.P.transpose();
             Level& coarse = levels_.emplace_back();
             coarse.A = level.R * (level.A * level.P);
@@ -169,6 +174,26 @@ private:
             v = w / norm_w;
         }
         return std::max(lambda, S(1e-12));
+    }
+
+    // max_i sum_j |a_ij| / |a_ii| >= lambda_max(D^-1 A) (Gershgorin's circle theorem): a bound,
+    // which a power iteration's estimate, always from below, is not. On the dam break's PPE the
+    // finest level's top eigenvector sits where the walls' pressure-extrapolation rows meet in a
+    // corner: lambda = 1.59 at a/dx = 100 and 200, which 12 power iterations put at 1.32-1.37;
+    // the bound is 2.04. Measured (session 26, docs/benchmarks.md): before the ISPH solver scaled
+    // its wall rows, the cubic-spline PPE at a/dx = 200 did not converge in 400 GMRES applications
+    // with the prolongator smoothed at 4 / (3 x 1.32) (nor with the exact 1.59), and took 10 with
+    // the bound. With the wall rows scaled, on nine captured PPEs (cubic and quintic, a/dx = 100
+    // and 200) the bound takes as many applications or one fewer (6-10). The smoothers keep the
+    // power estimate: with the bound's smaller omega (before the scaling) they took 11 applications, not 8.
+    static S gershgorin_bound(const matrix_type& A, const vector_type& inv_diag) {
+        S bound = 0;
+        for (int i = 0; i < static_cast<int>(A.rows()); ++i) {
+            S row = 0;
+            for (typename matrix_type::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
+            bound = std::max(bound, row * std::abs(inv_diag[i]));
+        }
+        return std::max(bound, S(1e-12));
     }
 
     // Greedy aggregation over the symmetrised strong-coupling graph: (1) a node none of whose
@@ -240,7 +265,7 @@ private:
     // P = P0 - omega D^-1 (A P0), row by row: row i of A P0 holds, for each aggregate a, the sum
     // of a_ij over the j in row i with agg[j] = a (summed in column order, as Eigen's product of
     // the two would). Exact zeros are dropped.
-    static void smoothed_prolongator(const Level& level, const std::vector<int>& agg, int aggregates, matrix_type& P) {
+    static void smoothed_prolongator(const Level& level, S omega, const std::vector<int>& agg, int aggregates, matrix_type& P) {
         const matrix_type& A = level.A;
         const auto n = static_cast<int>(A.rows());
         std::vector<int> slot(static_cast<std::size_t>(aggregates), -1), columns;
@@ -267,7 +292,7 @@ private:
                 columns.push_back(own);
                 sums.push_back(S(0));
             }
-            const S scale = level.omega * level.inv_diag[i];
+            const S scale = omega * level.inv_diag[i];
             std::sort(columns.begin(), columns.end());
             P.startVec(i);
             for (const int a : columns) {
