@@ -427,16 +427,14 @@ TEST_CASE("ConsistentISPH: a particle with one neighbour takes the ambient press
     CHECK(p_max < 1.5 * hydrostatic);
 }
 
-}  // namespace test_isph_components
-
 // The wall rows of the PPE (pressure extrapolation, diagonal 1) are scaled to the fluid rows'
 // magnitude, which grows as 1/dx^2. Unscaled, the multigrid's coarse operators all but ignored
 // them, and from dx = 0.005 m on the first solve of a cubic-spline dam break did not converge
-// at all (2000 GMRES applications; docs/benchmarks.md, session 26).
+// at all (2000 GMRES applications; docs/isph_status.md, session 26).
 TEST_CASE("ConsistentISPH: the PPE multigrid applications do not grow with resolution, dx = 0.02 to 0.0025 m", "[isph][pressure]") {
     using Solver = shoal::ConsistentISPH<2, double, shoal::CubicSpline>;
     const shoal::DamBreakGeometry tank{.column_width = 0.2, .column_height = 0.4, .tank_length = 0.8, .tank_height = 0.6};
-    constexpr int limit = 20;  // applications per solve; 6-10 measured
+    constexpr int limit = 20;  // applications per solve: 1-6 measured, 72 at dx = 0.0025 m before
     for (const double dx : {0.02, 0.01, 0.005, 0.0025}) {
         Solver::Options o;
         shoal::configure_dam_break(o, dx, tank);
@@ -452,3 +450,5 @@ TEST_CASE("ConsistentISPH: the PPE multigrid applications do not grow with resol
         CHECK(most <= limit);
     }
 }
+
+}  // namespace test_isph_components

@@ -544,10 +544,9 @@ private:
         // much as the fluid rows in the relative residual and in the multigrid's coarse operators.
         // Unscaled (diagonal 1, against the fluid rows' mean 24 at dx = 0.01 m and 99 at 0.005 m,
         // cubic spline: it grows as 1/h^2), the Galerkin products all but ignored the wall rows:
-        // on the cubic-spline dam
-        // break at a/dx = 200 (81,209 unknowns) SurfaceBlockAMG's V-cycle multiplied the residual
-        // by 89 and GMRES did not converge in 2000 applications; scaled, it took 7 (a/dx = 100:
-        // 6 against 8; docs/benchmarks.md, session 26).
+        // on the cubic-spline dam break at a/dx = 200 (81,209 unknowns) SurfaceBlockAMG's V-cycle
+        // multiplied the residual by 89 and GMRES did not converge in 2000 applications; scaled,
+        // it took 7 (a/dx = 100: 6 against 8; docs/isph_status.md, session 26).
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i] || !(walls_.weight_sum[i] > Scalar(0))) return;
             Scalar diag = 0;

@@ -180,10 +180,10 @@ private:
     // which a power iteration's estimate, always from below, is not. On the dam break's PPE the
     // finest level's top eigenvector sits where the walls' pressure-extrapolation rows meet in a
     // corner: lambda = 1.59 at a/dx = 100 and 200, which 12 power iterations put at 1.32-1.37;
-    // the bound is 2.04. Measured (session 26, docs/benchmarks.md): before the ISPH solver scaled
+    // the bound is 2.04. Measured (docs/isph_status.md, session 26): before the ISPH solver scaled
     // its wall rows, the cubic-spline PPE at a/dx = 200 did not converge in 400 GMRES applications
-    // with the prolongator smoothed at 4 / (3 x 1.32) (nor with the exact 1.59), and took 10 with
-    // the bound. With the wall rows scaled, on nine captured PPEs (cubic and quintic, a/dx = 100
+    // with the prolongator smoothed at 4 / (3 x 1.32) (nor with converged estimates on every
+    // level), and took 10 with the bound. With the wall rows scaled, on nine captured PPEs (cubic and quintic, a/dx = 100
     // and 200) the bound takes as many applications or one fewer (6-10). The smoothers keep the
     // power estimate: with the bound's smaller omega (before the scaling) they took 11 applications, not 8.
     static S gershgorin_bound(const matrix_type& A, const vector_type& inv_diag) {
