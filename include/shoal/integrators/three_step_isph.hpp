@@ -551,7 +551,7 @@ private:
             if (is_fluid_[i] || !(walls_.weight_sum[i] > Scalar(0))) return;
             Scalar diag = 0;
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                diag += morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
+                diag += morris_weight(m, i, j, rij, r, g, eta_sq);
             });
             wall_row_scale_[i] = diag > Scalar(0) && std::isfinite(diag) ? diag : Scalar(1);
         });
@@ -611,7 +611,7 @@ private:
                 if (is_fluid_[i]) {
                     Scalar diag = 0;
                     hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                        const Scalar a = morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);  // > 0
+                        const Scalar a = morris_weight(m, i, j, rij, r, g, eta_sq);
                         diag += a;
                         if (unknown_of_[j] >= 0) emit(static_cast<std::size_t>(unknown_of_[j]), -a);
                     });
@@ -723,6 +723,12 @@ private:
             const Scalar rs = rho_force_[i] + rho_force_[j];
             return -Scalar(8) * m[j] / (rs * rs);
         }
+    }
+
+    // Pair (i, j)'s term of a Morris row, > 0: the diagonal's share, and minus the entry of column j.
+    [[nodiscard]] Scalar morris_weight(std::span<const Scalar> m, std::size_t i, std::size_t j, const vec_type& rij, Scalar r,
+                                       const vec_type& g, Scalar eta_sq) const {
+        return morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
     }
 
     // Row of -div(G) at fluid particle i (ConsistentLaplacian), G_j = 0 on walls; entries on
