@@ -213,6 +213,37 @@ TEST_CASE("SymmetricAMDOrdering: sparser LU factors than COLAMD and than the uni
     CHECK(2 * with_amd < with_uninverted);
 }
 
+// The LU's factor storage starts at fill_estimate x nnz(A) (4, not Eigen's 20). A matrix that
+// fills far more (a shuffled 120 x 120 Poisson matrix: L + U holds 9.6x the entries of A) must
+// still factorise, SparseLU growing its storage, to the same factors as Eigen's default sizing.
+TEST_CASE("PatternReusingLU::lu_type: a matrix that fills beyond fill_estimate factorises as with Eigen's sizing", "[pressure][amg]") {
+    using Sparse = Eigen::SparseMatrix<double>;
+    const Matrix grid = poisson(120, 0);
+    const int n = static_cast<int>(grid.rows());  // 14,400
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> shuffle(n);
+    for (int i = 0; i < n; ++i) shuffle.indices()[i] = static_cast<int>((static_cast<long>(i) * 7919) % n);  // 7919 is prime to 14,400
+    const Sparse A = Sparse(shuffle * Sparse(grid)) * shuffle.transpose();
+    const Vector b = Vector::LinSpaced(n, 1.0, 2.0);
+    shoal::PatternReusingLU<double>::lu_type sized;
+    shoal::PatternReusingLU<double>::eigen_lu_type eigen_sized;
+    shoal::PatternReusingLU<double>::configure(sized);
+    shoal::PatternReusingLU<double>::configure(eigen_sized);
+    sized.compute(A);
+    eigen_sized.compute(A);
+    REQUIRE(sized.info() == Eigen::Success);
+    REQUIRE(eigen_sized.info() == Eigen::Success);
+    const double fill = static_cast<double>(sized.nnzL() + sized.nnzU()) / static_cast<double>(A.nonZeros());
+    const Vector x = sized.solve(b), y = eigen_sized.solve(b);
+    std::printf("LU of a shuffled 120 x 120 Poisson matrix: nnz(L + U) / nnz(A) = %.1f (fill_estimate %d); |x - x_eigen| = %.1e (tol 0), "
+                "residual %.1e (tol 1e-12)\n",
+                fill, shoal::PatternReusingLU<double>::fill_estimate, (x - y).norm(), (b - A * x).norm() / b.norm());
+    CHECK(fill > 2.0 * shoal::PatternReusingLU<double>::fill_estimate);  // L or U outgrew its first allocation
+    CHECK(sized.nnzL() == eigen_sized.nnzL());
+    CHECK(sized.nnzU() == eigen_sized.nnzU());
+    CHECK((x - y).norm() == 0.0);
+    CHECK((b - A * x).norm() / b.norm() < 1e-12);
+}
+
 // The pattern-reusing LU (a still tank's PPE keeps its pattern from step to step): new values
 // on the same pattern factorise without a new analysis and solve exactly as a fresh SparseLU
 // does (bit for bit: the analysis depends on the pattern alone); a new pattern is analysed anew.

@@ -45,6 +45,26 @@
 
 namespace shoal {
 
+namespace detail {
+/// Products with more non-zeros than this run in parallel (Eigen's own threshold for its products).
+inline constexpr Eigen::Index parallel_nonzeros = 20000;
+
+/// Row i of M times v, summed in column order from zero, as Eigen's sparse-dense product does.
+template <class Matrix, class Vector>
+typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector& v) {
+    typename Vector::Scalar sum = 0;
+    for (typename Matrix::InnerIterator it(M, i); it; ++it) sum += it.value() * v[it.col()];
+    return sum;
+}
+
+/// f(i) for i in [0, n), on all threads when `parallel`.
+template <class F>
+void for_rows(Eigen::Index n, bool parallel, F&& f) {
+    SHOAL_OMP(parallel for schedule(static) if (parallel))
+    for (Eigen::Index i = 0; i < n; ++i) f(i);
+}
+}  // namespace detail
+
 /// \brief Smoothed-aggregation AMG (Vanek, Mandel & Brezina 1996) as an Eigen preconditioner.
 ///
 /// Set-up per level: strong couplings |a_ij| >= theta sqrt(|a_ii a_jj|) (theta = `strength`,
@@ -146,8 +166,10 @@ public:
         return true;
     }
 
+    /// One V-cycle from a zero guess. Not reentrant: it works in the instance's own storage.
     vector_type solve(const vector_type& b) const {
         vector_type x;
+        if (work_.size() != levels_.size()) work_.resize(levels_.size());
         cycle(0, b, x);
         return x;
     }
@@ -305,18 +327,41 @@ private:
         P.finalize();
     }
 
+    // The V-cycle, each step one pass over the rows (in parallel where the matrix has more than
+    // detail::parallel_nonzeros entries, as Eigen's products) in the instance's storage: the same
+    // arithmetic as the Eigen expressions x = omega D^-1 b; r = b - A x; b_c = R r; x += P x_c;
+    // x += omega D^-1 (b - A x), term for term (the same result, bit for bit), without their
+    // temporaries. Measured on captured dam-break PPEs (cubic spline, dx = 0.01 m, 2 threads;
+    // docs/benchmarks.md, session 27), one SurfaceBlockAMG application: 1.20-1.26 ms -> 0.93-0.98
+    // ms in step 5, 2.5-3.0 -> 2.0 ms in step 800 (a block of 6,759 unknowns).
     void cycle(std::size_t l, const vector_type& b, vector_type& x) const {
         const Level& L = levels_[l];
         if (l + 1 == levels_.size()) {
             x = coarse_.solve(b);
             return;
         }
-        x = L.omega * L.inv_diag.cwiseProduct(b);
-        for (int s = 1; s < sweeps; ++s) x += L.omega * L.inv_diag.cwiseProduct(b - L.A * x);
-        vector_type coarse_x;
-        cycle(l + 1, L.R * (b - L.A * x), coarse_x);
-        x += L.P * coarse_x;
-        for (int s = 0; s < sweeps; ++s) x += L.omega * L.inv_diag.cwiseProduct(b - L.A * x);
+        const Eigen::Index n = L.A.rows();
+        const bool parallel = L.A.nonZeros() > detail::parallel_nonzeros;
+        vector_type& r = work_[l].residual;
+        x.resize(n);
+        r.resize(n);
+        detail::for_rows(n, parallel, [&](Eigen::Index i) { x[i] = L.omega * (L.inv_diag[i] * b[i]); });
+        for (int s = 1; s < sweeps; ++s) jacobi_sweep(L, b, x, r, parallel);
+        detail::for_rows(n, parallel, [&](Eigen::Index i) { r[i] = b[i] - detail::row_times(L.A, i, x); });
+        Work& coarse = work_[l + 1];
+        coarse.rhs.resize(L.R.rows());
+        detail::for_rows(L.R.rows(), L.R.nonZeros() > detail::parallel_nonzeros,
+                         [&](Eigen::Index k) { coarse.rhs[k] = detail::row_times(L.R, k, r); });
+        cycle(l + 1, coarse.rhs, coarse.x);
+        detail::for_rows(n, parallel, [&](Eigen::Index i) { x[i] += detail::row_times(L.P, i, coarse.x); });
+        for (int s = 0; s < sweeps; ++s) jacobi_sweep(L, b, x, r, parallel);
+    }
+    // x += omega D^-1 (b - A x), every row from the old x (into `scratch`, which then swaps with x).
+    void jacobi_sweep(const Level& L, const vector_type& b, vector_type& x, vector_type& scratch, bool parallel) const {
+        detail::for_rows(L.A.rows(), parallel, [&](Eigen::Index i) {
+            scratch[i] = x[i] + L.omega * (L.inv_diag[i] * (b[i] - detail::row_times(L.A, i, x)));
+        });
+        x.swap(scratch);
     }
 
     // A level is coarsened when it was aggregated (it is larger than coarse_size) and the
@@ -330,7 +375,14 @@ private:
         return info_ == Eigen::Success;
     }
 
+    // A level's storage for the V-cycle: its right-hand side and solution (coarse levels), and
+    // its residual.
+    struct Work {
+        vector_type rhs, x, residual;
+    };
+
     std::vector<Level> levels_;
+    mutable std::vector<Work> work_;  // one per level, sized by finish
     std::vector<int> finest_agg_;  // aggregate_finest's result, for finish
     int finest_aggregates_ = 0;
     Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> coarse_;
@@ -375,12 +427,26 @@ template <class S>
 class PatternReusingLU {
 public:
     using matrix_type = Eigen::SparseMatrix<S>;
-    using lu_type = Eigen::SparseLU<matrix_type, SymmetricAMDOrdering<int>>;
     static constexpr double pivot_threshold = 0.1;
+    /// The fill that the factors' first allocation is sized for: nnz(L + U) <= fill_estimate x
+    /// nnz(A) (beyond it SparseLU grows its storage by 1.5x at a time).
+    static constexpr int fill_estimate = 4;
+
+    /// Eigen's SparseLU with its first allocation for the factors sized by `fill_estimate`
+    /// instead of Eigen's 20. The PPE blocks fill little: nnz(L + U) / nnz(A) = 1.6 / 1.8 / 2.5 on
+    /// blocks of 2,084 / 3,495 / 6,759 unknowns (the cubic-spline dam break at dx = 0.01 m, steps
+    /// 5, 400 and 800), and Eigen's 20x made the numerical factorisation about twice as slow:
+    /// 6.1 / 12.3 / 30.5 ms against 2.5 / 6.0 / 15.8 ms with 4, one thread, the same factors
+    /// (docs/benchmarks.md, session 27).
+    using eigen_lu_type = Eigen::SparseLU<matrix_type, SymmetricAMDOrdering<int>>;
+    class lu_type : public eigen_lu_type {
+    public:
+        lu_type() { this->m_perfv.fillfactor = fill_estimate; }
+    };
 
     PatternReusingLU() { configure(lu_); }
     /// Sets `lu` up as this class factorises (a fresh solver to compare with, in tests).
-    static void configure(lu_type& lu) {
+    static void configure(eigen_lu_type& lu) {
         lu.isSymmetric(true);
         lu.setPivotThreshold(static_cast<S>(pivot_threshold));
     }
@@ -535,16 +601,21 @@ public:
         if (direct_) return lu_.solve(r);
         vector_type z = amg_.solve(r);
         if (block_.empty()) return z;
-        // The residual r - A z on the block's rows only (the rest is not used).
-        vector_type local(static_cast<Eigen::Index>(block_.size()));
-        for (std::size_t k = 0; k < block_.size(); ++k) {
-            S product = 0;
-            for (typename matrix_type::InnerIterator it(A_, block_[k]); it; ++it) product += it.value() * z[it.col()];
-            local[static_cast<Eigen::Index>(k)] = r[block_[k]] - product;
-        }
-        const vector_type correction = lu_.solve(local);
-        for (std::size_t k = 0; k < block_.size(); ++k) z[block_[k]] += correction[static_cast<Eigen::Index>(k)];
-        z += amg_.solve(r - A_ * z);
+        // The residual r - A z on the block's rows only (the rest is not used), then on all rows
+        // (in the instance's storage: this is not reentrant either).
+        const auto size = static_cast<Eigen::Index>(block_.size());
+        local_.resize(size);
+        const Eigen::Index block_nonzeros = size * (A_.nonZeros() / std::max<Eigen::Index>(A_.rows(), 1));
+        detail::for_rows(size, block_nonzeros > detail::parallel_nonzeros, [&](Eigen::Index k) {
+            const int i = block_[static_cast<std::size_t>(k)];
+            local_[k] = r[i] - detail::row_times(A_, i, z);
+        });
+        correction_ = lu_.solve(local_);
+        for (Eigen::Index k = 0; k < size; ++k) z[block_[static_cast<std::size_t>(k)]] += correction_[k];
+        residual_.resize(A_.rows());
+        detail::for_rows(A_.rows(), A_.nonZeros() > detail::parallel_nonzeros,
+                         [&](Eigen::Index i) { residual_[i] = r[i] - detail::row_times(A_, i, z); });
+        z += amg_.solve(residual_);
         return z;
     }
     Eigen::ComputationInfo info() const { return info_; }
@@ -612,6 +683,7 @@ private:
     }
 
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
+    mutable vector_type local_, correction_, residual_;  // solve's storage
     AggregationAMG<S> amg_;
     PatternReusingLU<S> lu_;
     std::vector<int> block_;
