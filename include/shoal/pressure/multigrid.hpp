@@ -63,6 +63,80 @@ void for_rows(Eigen::Index n, bool parallel, F&& f) {
     SHOAL_OMP(parallel for schedule(static) if (parallel))
     for (Eigen::Index i = 0; i < n; ++i) f(i);
 }
+
+/// f(begin, end) over [0, n) in chunks of `chunk`, each an OpenMP task: inside a parallel region
+/// the chunks go to whichever of its threads are free (a thread busy with another task joins in
+/// when it is done); outside one they run in order. Returns when every chunk is done.
+template <class F>
+void for_chunks(Eigen::Index n, Eigen::Index chunk, F&& f) {
+    const Eigen::Index chunks = (n + chunk - 1) / chunk;
+    auto* task = &f;
+    SHOAL_OMP(taskloop grainsize(1) firstprivate(task))
+    for (Eigen::Index c = 0; c < chunks; ++c) (*task)(c * chunk, std::min(n, (c + 1) * chunk));
+}
+
+/// Rows per task in `build_rows` and the set-up's other chunked loops.
+inline constexpr Eigen::Index rows_per_chunk = 512;
+
+/// Builds Z (rows x cols, row-major) in chunks of rows through `for_chunks`: fill(begin, end,
+/// emit) emits the entries of rows begin..end-1, row after row and each row's in increasing
+/// column order, as emit(i, j, value). Each chunk has its own output, copied into place in row
+/// order: Z does not depend on the threads.
+template <class S, class Fill>
+void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
+    std::vector<std::vector<std::pair<int, S>>> entries(static_cast<std::size_t>((rows + rows_per_chunk - 1) / rows_per_chunk));
+    std::vector<int> count(static_cast<std::size_t>(rows) + 1, 0);
+    for_chunks(rows, rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
+        auto& out = entries[static_cast<std::size_t>(begin / rows_per_chunk)];
+        fill(begin, end, [&](Eigen::Index i, int j, S value) {
+            out.emplace_back(j, value);
+            ++count[static_cast<std::size_t>(i) + 1];
+        });
+    });
+    for (std::size_t i = 0; i < static_cast<std::size_t>(rows); ++i) count[i + 1] += count[i];
+    Z.resize(rows, cols);
+    Z.resizeNonZeros(count.back());
+    std::copy(count.begin(), count.end(), Z.outerIndexPtr());
+    std::size_t at = 0;
+    for (const auto& out : entries)
+        for (const auto& [j, value] : out) {
+            Z.innerIndexPtr()[at] = j;
+            Z.valuePtr()[at] = value;
+            ++at;
+        }
+}
+
+/// Z = X Y for row-major sparse matrices (Gustavson 1978, ACM Trans. Math. Softw. 4:250-269):
+/// row i of Z sums x_ik (row k of Y) over the k of row i of X, in column order, into a dense
+/// accumulator (one per chunk of rows); its columns are then sorted.
+template <class S>
+void sparse_product(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& X, const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Y,
+                    Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
+    using Matrix = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
+    const auto cols = static_cast<std::size_t>(Y.cols());
+    auto fill = [&](Eigen::Index begin, Eigen::Index end, auto&& emit) {
+        std::vector<Eigen::Index> seen(cols, -1);
+        std::vector<int> columns;
+        std::vector<S> sum(cols);
+        for (Eigen::Index i = begin; i < end; ++i) {
+            columns.clear();
+            for (typename Matrix::InnerIterator x(X, i); x; ++x)
+                for (typename Matrix::InnerIterator y(Y, x.col()); y; ++y) {
+                    const auto j = static_cast<std::size_t>(y.col());
+                    if (seen[j] != i) {
+                        seen[j] = i;
+                        columns.push_back(static_cast<int>(j));
+                        sum[j] = x.value() * y.value();
+                    } else {
+                        sum[j] += x.value() * y.value();
+                    }
+                }
+            std::sort(columns.begin(), columns.end());
+            for (const int j : columns) emit(i, j, sum[static_cast<std::size_t>(j)]);
+        }
+    };
+    build_rows<S>(X.rows(), Y.cols(), fill, Z);
+}
 }  // namespace detail
 
 /// \brief Smoothed-aggregation AMG (Vanek, Mandel & Brezina 1996) as an Eigen preconditioner.
@@ -97,16 +171,18 @@ public:
     AggregationAMG& compute(matrix_type&& A) {
         if (set_finest(std::move(A))) {
             aggregate_finest();
-            finish(finest_coarsens() ? finest_lambda() : S(1));
+            finish();
+            set_finest_lambda(finest_lambda());
         }
         return *this;
     }
 
-    /// `compute` in parts, for a caller that runs the finest level's spectral estimate on a
-    /// second thread beside its aggregation (`BasicSurfaceBlockAMG`): `set_finest(A)`, then
-    /// `aggregate_finest()` and `finest_lambda()` (which only read the finest level, and may run
-    /// concurrently), then `finish(lambda)`. The hierarchy is the one `compute` builds, bit for
-    /// bit. `set_finest` returns false (info() NumericalIssue) when a diagonal entry is zero.
+    /// `compute` in parts, for a caller that runs the finest level's spectral estimate beside the
+    /// rest of the set-up (`BasicSurfaceBlockAMG`): `set_finest(A)`; then `aggregate_finest()` and
+    /// `finish()`, and beside them `finest_lambda()` (it only reads the finest level's matrix and
+    /// diagonal, which they leave as they are); then `set_finest_lambda(lambda)`, before any
+    /// `solve`. The hierarchy is the one `compute` builds, bit for bit. `set_finest` returns false
+    /// (info() NumericalIssue) when a diagonal entry is zero.
     /// (Eigen 3.4's SparseMatrix has no move constructor or move assignment: `std::move` of one
     /// copies it, so the levels are built in place and matrices change hands by `swap`.)
     bool set_finest(matrix_type&& A) {
@@ -123,19 +199,20 @@ public:
         const matrix_type& A = levels_.front().A;
         if (A.rows() > coarse_size && max_levels > 1) finest_agg_ = aggregate(A, strength, finest_aggregates_);
     }
-    /// lambda_max(D^-1 A) of the finest level, as `finish` wants it.
+    /// lambda_max(D^-1 A) of the finest level, as `set_finest_lambda` wants it.
     S finest_lambda() const { return lambda_max(levels_.front().A, levels_.front().inv_diag); }
-    /// Whether the finest level is coarsened (after `aggregate_finest`); if not, `finish` ignores
-    /// the estimate.
-    bool finest_coarsens() const { return coarsens(levels_.front(), finest_agg_, finest_aggregates_); }
-    void finish(S finest_lambda) {
+    /// The finest level's smoother weight, omega = 4 / (3 lambda) (none without a coarser level).
+    void set_finest_lambda(S lambda) {
+        if (levels_.size() > 1) levels_.front().omega = S(4) / (S(3) * lambda);
+    }
+    void finish() {
         if (info_ != Eigen::Success) return;
         std::vector<int> agg = std::move(finest_agg_);
         int aggregates = finest_aggregates_;
         double theta = strength;
         for (std::size_t l = 0; coarsens(levels_[l], agg, aggregates); ++l) {
             Level& level = levels_[l];
-            level.omega = S(4) / (S(3) * (l == 0 ? finest_lambda : lambda_max(level.A, level.inv_diag)));
+            if (l > 0) level.omega = S(4) / (S(3) * lambda_max(level.A, level.inv_diag));  // the finest's: set_finest_lambda
             // The finest prolongator is smoothed with omega from an upper bound of lambda_max
             // (Gershgorin's), as Vanek, Mandel & Brezina's analysis assumes; the power estimate is
             // low there, and an over-relaxed P spoils every coarser level (see gershgorin_bound).
@@ -143,7 +220,9 @@ public:
             smoothed_prolongator(level, prolongator_omega, agg, aggregates, level.P);
             level.R = level.P.transpose();
             Level& coarse = levels_.emplace_back();
-            coarse.A = level.R * (level.A * level.P);
+            matrix_type AP;
+            detail::sparse_product(level.A, level.P, AP);
+            detail::sparse_product(level.R, AP, coarse.A);
             if (!invert_diagonal(coarse)) return;
             theta *= 0.5;
             agg.clear();
@@ -209,13 +288,19 @@ private:
     // and 200) the bound takes as many applications or one fewer (6-10). The smoothers keep the
     // power estimate: with the bound's smaller omega (before the scaling) they took 11 applications, not 8.
     static S gershgorin_bound(const matrix_type& A, const vector_type& inv_diag) {
-        S bound = 0;
-        for (int i = 0; i < static_cast<int>(A.rows()); ++i) {
-            S row = 0;
-            for (typename matrix_type::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
-            bound = std::max(bound, row * std::abs(inv_diag[i]));
-        }
-        return std::max(bound, S(1e-12));
+        const Eigen::Index rows = A.rows();
+        std::vector<S> bound(static_cast<std::size_t>((rows + detail::rows_per_chunk - 1) / detail::rows_per_chunk), S(0));
+        detail::for_chunks(rows, detail::rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
+            S& chunk_bound = bound[static_cast<std::size_t>(begin / detail::rows_per_chunk)];
+            for (Eigen::Index i = begin; i < end; ++i) {
+                S row = 0;
+                for (typename matrix_type::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
+                chunk_bound = std::max(chunk_bound, row * std::abs(inv_diag[i]));
+            }
+        });
+        S largest = S(1e-12);
+        for (const S b : bound) largest = std::max(largest, b);
+        return largest;
     }
 
     // Greedy aggregation over the symmetrised strong-coupling graph: (1) a node none of whose
@@ -289,42 +374,40 @@ private:
     // the two would). Exact zeros are dropped.
     static void smoothed_prolongator(const Level& level, S omega, const std::vector<int>& agg, int aggregates, matrix_type& P) {
         const matrix_type& A = level.A;
-        const auto n = static_cast<int>(A.rows());
-        std::vector<int> slot(static_cast<std::size_t>(aggregates), -1), columns;
-        std::vector<S> sums;
-        P.resize(n, aggregates);
-        P.reserve(A.nonZeros() / 4 + n);
-        for (int i = 0; i < n; ++i) {
-            columns.clear();
-            sums.clear();
-            for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
-                const int a = agg[static_cast<std::size_t>(it.col())];
-                int& at = slot[static_cast<std::size_t>(a)];
-                if (at < 0) {
-                    at = static_cast<int>(columns.size());
-                    columns.push_back(a);
-                    sums.push_back(it.value());
-                } else {
-                    sums[static_cast<std::size_t>(at)] += it.value();
+        auto fill = [&](Eigen::Index begin, Eigen::Index end, auto&& emit) {
+            std::vector<int> slot(static_cast<std::size_t>(aggregates), -1), columns;
+            std::vector<S> sums;
+            for (Eigen::Index i = begin; i < end; ++i) {
+                columns.clear();
+                sums.clear();
+                for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
+                    const int a = agg[static_cast<std::size_t>(it.col())];
+                    int& at = slot[static_cast<std::size_t>(a)];
+                    if (at < 0) {
+                        at = static_cast<int>(columns.size());
+                        columns.push_back(a);
+                        sums.push_back(it.value());
+                    } else {
+                        sums[static_cast<std::size_t>(at)] += it.value();
+                    }
+                }
+                const int own = agg[static_cast<std::size_t>(i)];
+                if (slot[static_cast<std::size_t>(own)] < 0) {  // a row that does not reach its own aggregate
+                    slot[static_cast<std::size_t>(own)] = static_cast<int>(columns.size());
+                    columns.push_back(own);
+                    sums.push_back(S(0));
+                }
+                const S scale = omega * level.inv_diag[i];
+                std::sort(columns.begin(), columns.end());
+                for (const int a : columns) {
+                    int& at = slot[static_cast<std::size_t>(a)];
+                    const S value = (a == own ? S(1) : S(0)) - scale * sums[static_cast<std::size_t>(at)];
+                    at = -1;
+                    if (value != S(0)) emit(i, a, value);
                 }
             }
-            const int own = agg[static_cast<std::size_t>(i)];
-            if (slot[static_cast<std::size_t>(own)] < 0) {  // a row that does not reach its own aggregate
-                slot[static_cast<std::size_t>(own)] = static_cast<int>(columns.size());
-                columns.push_back(own);
-                sums.push_back(S(0));
-            }
-            const S scale = omega * level.inv_diag[i];
-            std::sort(columns.begin(), columns.end());
-            P.startVec(i);
-            for (const int a : columns) {
-                int& at = slot[static_cast<std::size_t>(a)];
-                const S value = (a == own ? S(1) : S(0)) - scale * sums[static_cast<std::size_t>(at)];
-                at = -1;
-                if (value != S(0)) P.insertBack(i, a) = value;
-            }
-        }
-        P.finalize();
+        };
+        detail::build_rows<S>(A.rows(), aggregates, fill, P);
     }
 
     // The V-cycle, each step one pass over the rows (in parallel where the matrix has more than
@@ -569,13 +652,16 @@ public:
                 position[static_cast<std::size_t>(i)] = static_cast<int>(block_.size());
                 block_.push_back(i);
             }
-        // The set-up in three rounds of two independent tasks, side by side where there are two
-        // threads: (1) the surrogate | the copy of A that solve uses and the block's matrix;
-        // (2) the finest level's aggregation | its spectral estimate; (3) the rest of the
-        // hierarchy | the block's LU. Measured on the dam break's PPE (a/dx = 100, 20,924
-        // unknowns, block 3,259; docs/benchmarks.md, session 25), one thread: 4.3 | 3.0 ms,
-        // 3.9 | 5.1 ms (the aggregation 2.0 ms since its roots are taken per row), 21 | 18 ms. A
-        // kept hierarchy (hierarchy_reuse) skips (2) and the first task of (3).
+        // The set-up in two rounds. (1) Side by side where there are two threads: the surrogate |
+        // the copy of A that solve uses and the block's matrix. (2) OpenMP tasks: one thread takes
+        // the block's LU and then the finest level's spectral estimate, the other the multigrid
+        // hierarchy, whose row loops (the prolongator, the Galerkin products, Gershgorin's bound)
+        // go in chunks that the first thread joins once its task is done. Each chunk writes its
+        // own rows: the result does not depend on the threads. Measured on the dam break (cubic
+        // spline, a/dx = 100, 2 threads; docs/benchmarks.md, session 27): (2) takes 11.7-11.8 ms,
+        // the LU and the estimate 7.1 ms of it; before, as two rounds of two sections (aggregation
+        // | estimate, then hierarchy | LU), 3.0 + 10.8 ms, one thread idle for 6.5 ms of the second.
+        // A kept hierarchy (hierarchy_reuse) leaves (2) the LU alone.
         matrix_type M;
         Eigen::SparseMatrix<S> B;
         side_by_side([&] { surrogate(A, in_block, M); },
@@ -586,11 +672,21 @@ public:
         const bool keep = hierarchy_age_ < hierarchy_reuse && amg_.refresh_finest(std::move(M));
         const bool fresh = !keep && amg_.set_finest(std::move(M));
         S lambda = 1;
-        side_by_side([&] { if (fresh) amg_.aggregate_finest(); },
-                     [&] { if (fresh) lambda = amg_.finest_lambda(); });
         bool block_ok = true;
-        side_by_side([&] { if (fresh) amg_.finish(lambda); },
-                     [&] { if (!block_.empty()) block_ok = lu_.compute(B); });
+        SHOAL_OMP(parallel num_threads(std::min(2, max_threads())))
+        SHOAL_OMP(single)
+        {
+            SHOAL_OMP(task shared(block_ok, B, lambda))
+            {
+                if (!block_.empty()) block_ok = lu_.compute(B);
+                if (fresh) lambda = amg_.finest_lambda();
+            }
+            if (fresh) {
+                amg_.aggregate_finest();
+                amg_.finish();
+            }
+        }
+        if (fresh) amg_.set_finest_lambda(lambda);
         hierarchy_age_ = keep ? hierarchy_age_ + 1 : 1;
         hierarchy_kept_ = keep;
         info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
