@@ -3,6 +3,7 @@
 // each as the preconditioner of BiCGSTAB to a relative residual of 1e-8.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -181,6 +182,68 @@ TEST_CASE("SurfaceBlockAMG: a system whose block is every unknown is preconditio
     CHECK(report.converged);
     CHECK(report.iterations == 1);
     CHECK(report.residual <= 1e-10);
+}
+
+// The set-up's Galerkin products (detail::sparse_product, Gustavson's row-by-row product) give
+// Eigen's product to round-off, with the same pattern, and are the same bit for bit whether
+// their chunks run on one thread or two (inside a parallel region, as the set-up calls them).
+TEST_CASE("sparse_product: Eigen's product to round-off, and the same for 1 and 2 threads", "[pressure][amg]") {
+    const Matrix A = poisson(60, 5);  // 3,600 rows: seven chunks
+    Matrix P(A.rows(), 400);         // a prolongator-like factor: each row into two of 400 columns
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < A.rows(); ++i) {
+        t.emplace_back(i, (i / 9) % 400, 1.0 - 0.001 * i);
+        t.emplace_back(i, (i / 9 + 7) % 400, 0.25);
+    }
+    P.setFromTriplets(t.begin(), t.end());
+    const Matrix R = P.transpose();
+    const Matrix eigen = R * (A * P);
+    auto galerkin = [&](int threads) {
+        Matrix AP, C;
+        SHOAL_OMP(parallel num_threads(threads))
+        SHOAL_OMP(single)
+        {
+            shoal::detail::sparse_product(A, P, AP);
+            shoal::detail::sparse_product(R, AP, C);
+        }
+        return C;
+    };
+    const Matrix one = galerkin(1), two = galerkin(2);
+    const double difference = (one - eigen).norm() / eigen.norm();
+    const bool same_bits = one.nonZeros() == two.nonZeros() &&
+                           std::equal(one.valuePtr(), one.valuePtr() + one.nonZeros(), two.valuePtr()) &&
+                           std::equal(one.innerIndexPtr(), one.innerIndexPtr() + one.nonZeros(), two.innerIndexPtr());
+    std::printf("sparse_product: R A P %ld x %ld, %ld non-zeros (Eigen's %ld); |C - C_eigen| / |C_eigen| = %.1e (tol 1e-14); "
+                "1 vs 2 threads %s\n",
+                static_cast<long>(one.rows()), static_cast<long>(one.cols()), static_cast<long>(one.nonZeros()),
+                static_cast<long>(eigen.nonZeros()), difference, same_bits ? "identical" : "DIFFERENT");
+    CHECK(one.nonZeros() == eigen.nonZeros());
+    CHECK(difference < 1e-14);
+    CHECK(same_bits);
+}
+
+// The whole preconditioner, set up and applied with 1 and with 2 threads, gives the same bits
+// (the set-up's tasks and chunks, the V-cycle's parallel row loops).
+TEST_CASE("SurfaceBlockAMG: the same preconditioned vector, bit for bit, for 1 and 2 threads", "[pressure][amg]") {
+    const Matrix A = poisson(80, 6);  // 6,400 unknowns, a block of 640
+    const Vector r = Vector::LinSpaced(A.rows(), 1.0, 2.0);
+    const int before = shoal::max_threads();
+    std::size_t block = 0;
+    auto apply = [&](int threads) {
+        shoal::set_threads(threads);
+        shoal::SurfaceBlockAMG<double> amg;
+        amg.compute(A);
+        REQUIRE(amg.info() == Eigen::Success);
+        block = amg.block_size();
+        return Vector(amg.solve(r));
+    };
+    const Vector one = apply(1), two = apply(2);
+    shoal::set_threads(before);
+    const bool same_bits = std::equal(one.data(), one.data() + one.size(), two.data());
+    std::printf("SurfaceBlockAMG on %ld unknowns (block %zu): 1 vs 2 threads %s (OpenMP %s)\n", static_cast<long>(A.rows()), block,
+                same_bits ? "identical" : "DIFFERENT", shoal::has_openmp ? "on" : "off");
+    CHECK(block == 640u);
+    CHECK(same_bits);
 }
 
 // The LU's column ordering: AMD on A + A^T in SparseLU's convention. On a 2D Poisson matrix
