@@ -88,6 +88,7 @@ void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::Sparse
     std::vector<int> count(static_cast<std::size_t>(rows) + 1, 0);
     for_chunks(rows, rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
         auto& out = entries[static_cast<std::size_t>(begin / rows_per_chunk)];
+        out.reserve(static_cast<std::size_t>(end - begin) * 16);
         fill(begin, end, [&](Eigen::Index i, int j, S value) {
             out.emplace_back(j, value);
             ++count[static_cast<std::size_t>(i) + 1];
@@ -108,31 +109,46 @@ void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::Sparse
 
 /// Z = X Y for row-major sparse matrices (Gustavson 1978, ACM Trans. Math. Softw. 4:250-269):
 /// row i of Z sums x_ik (row k of Y) over the k of row i of X, in column order, into a dense
-/// accumulator (one per chunk of rows); its columns are then sorted.
+/// accumulator (one per chunk of rows); its columns are then sorted, unless `sorted` is false.
+/// An unsorted Z is only for iterating over (the left factor of a next product: each entry of
+/// that product sums its terms in the same order either way); Eigen's lookups want sorted rows.
 template <class S>
 void sparse_product(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& X, const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Y,
-                    Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
+                    Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z, bool sorted = true) {
     using Matrix = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
+    eigen_assert(Y.isCompressed());
     const auto cols = static_cast<std::size_t>(Y.cols());
+    // Y's rows as raw arrays (Y is compressed: built by build_rows or assembled so).
+    const int* y_start = Y.outerIndexPtr();
+    const int* y_column = Y.innerIndexPtr();
+    const S* y_value = Y.valuePtr();
     auto fill = [&](Eigen::Index begin, Eigen::Index end, auto&& emit) {
-        std::vector<Eigen::Index> seen(cols, -1);
-        std::vector<int> columns;
+        std::vector<unsigned char> seen(cols, 0);
+        std::vector<int> columns(cols);
         std::vector<S> sum(cols);
         for (Eigen::Index i = begin; i < end; ++i) {
-            columns.clear();
-            for (typename Matrix::InnerIterator x(X, i); x; ++x)
-                for (typename Matrix::InnerIterator y(Y, x.col()); y; ++y) {
-                    const auto j = static_cast<std::size_t>(y.col());
-                    if (seen[j] != i) {
-                        seen[j] = i;
-                        columns.push_back(static_cast<int>(j));
-                        sum[j] = x.value() * y.value();
+            std::size_t found = 0;
+            for (typename Matrix::InnerIterator x(X, i); x; ++x) {
+                const S x_ik = x.value();
+                const auto k = static_cast<std::size_t>(x.col());
+                for (int at = y_start[k]; at < y_start[k + 1]; ++at) {
+                    const auto j = static_cast<std::size_t>(y_column[at]);
+                    const S term = x_ik * y_value[at];
+                    if (!seen[j]) {
+                        seen[j] = 1;
+                        columns[found++] = static_cast<int>(j);
+                        sum[j] = term;
                     } else {
-                        sum[j] += x.value() * y.value();
+                        sum[j] += term;
                     }
                 }
-            std::sort(columns.begin(), columns.end());
-            for (const int j : columns) emit(i, j, sum[static_cast<std::size_t>(j)]);
+            }
+            if (sorted) std::sort(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(found));
+            for (std::size_t c = 0; c < found; ++c) {
+                const auto j = static_cast<std::size_t>(columns[c]);
+                emit(i, static_cast<int>(j), sum[j]);
+                seen[j] = 0;
+            }
         }
     };
     build_rows<S>(X.rows(), Y.cols(), fill, Z);
@@ -221,7 +237,7 @@ public:
             level.R = level.P.transpose();
             Level& coarse = levels_.emplace_back();
             matrix_type AP;
-            detail::sparse_product(level.A, level.P, AP);
+            detail::sparse_product(level.A, level.P, AP, /*sorted=*/false);  // only iterated over
             detail::sparse_product(level.R, AP, coarse.A);
             if (!invert_diagonal(coarse)) return;
             theta *= 0.5;
