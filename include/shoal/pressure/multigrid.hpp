@@ -79,16 +79,16 @@ void for_chunks(Eigen::Index n, Eigen::Index chunk, F&& f) {
 inline constexpr Eigen::Index rows_per_chunk = 512;
 
 /// Builds Z (rows x cols, row-major) in chunks of rows through `for_chunks`: fill(begin, end,
-/// emit) emits the entries of rows begin..end-1, row after row and each row's in increasing
-/// column order, as emit(i, j, value). Each chunk has its own output, copied into place in row
-/// order: Z does not depend on the threads.
+/// emit) emits the entries of rows begin..end-1, row after row, as emit(i, j, value) (each row's
+/// in increasing column order, as Eigen wants, unless Z is only to be iterated over). Each chunk
+/// has its own output, copied into place in row order: Z does not depend on the threads.
 template <class S, class Fill>
 void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
     std::vector<std::vector<std::pair<int, S>>> entries(static_cast<std::size_t>((rows + rows_per_chunk - 1) / rows_per_chunk));
     std::vector<int> count(static_cast<std::size_t>(rows) + 1, 0);
     for_chunks(rows, rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
         auto& out = entries[static_cast<std::size_t>(begin / rows_per_chunk)];
-        out.reserve(static_cast<std::size_t>(end - begin) * 16);
+        out.reserve(static_cast<std::size_t>(end - begin) * 16);  // a guess; the multigrid's rows hold 5-25
         fill(begin, end, [&](Eigen::Index i, int j, S value) {
             out.emplace_back(j, value);
             ++count[static_cast<std::size_t>(i) + 1];
@@ -481,7 +481,7 @@ private:
     };
 
     std::vector<Level> levels_;
-    mutable std::vector<Work> work_;  // one per level, sized by finish
+    mutable std::vector<Work> work_;  // one per level, sized by solve
     std::vector<int> finest_agg_;  // aggregate_finest's result, for finish
     int finest_aggregates_ = 0;
     Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> coarse_;
