@@ -69,10 +69,13 @@ void for_rows(Eigen::Index n, bool parallel, F&& f) {
 /// when it is done); outside one they run in order. Returns when every chunk is done.
 template <class F>
 void for_chunks(Eigen::Index n, Eigen::Index chunk, F&& f) {
-    const Eigen::Index chunks = (n + chunk - 1) / chunk;
+    const auto chunks = static_cast<std::size_t>((n + chunk - 1) / chunk);
     auto* task = &f;
     SHOAL_OMP(taskloop grainsize(1) firstprivate(task))
-    for (Eigen::Index c = 0; c < chunks; ++c) (*task)(c * chunk, std::min(n, (c + 1) * chunk));
+    for (std::size_t c = 0; c < chunks; ++c) {
+        const Eigen::Index begin = static_cast<Eigen::Index>(c) * chunk;
+        (*task)(begin, std::min(n, begin + chunk));
+    }
 }
 
 /// Rows per task in `build_rows` and the set-up's other chunked loops.
