@@ -32,6 +32,7 @@
 #include "shoal/core/errors.hpp"
 #include "shoal/core/parallel.hpp"
 #include "shoal/pressure/concepts.hpp"
+#include "shoal/pressure/csr.hpp"
 #include "shoal/pressure/gmres.hpp"
 
 namespace shoal {
@@ -85,21 +86,7 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
             count[k + 1] = static_cast<int>(entries.size() - row_start);
         }
     }
-    for (std::size_t k = 0; k < n; ++k) count[k + 1] += count[k];
-    A.resize(static_cast<int>(n), static_cast<int>(n));
-    A.resizeNonZeros(count[n]);
-    std::copy(count.begin(), count.end(), A.outerIndexPtr());
-    int* inner = A.innerIndexPtr();
-    S* value = A.valuePtr();
-    SHOAL_OMP(parallel for schedule(static))
-    for (std::ptrdiff_t c = 0; c < chunk_count; ++c) {
-        auto at = static_cast<std::size_t>(count[static_cast<std::size_t>(c) * csr_rows_per_chunk]);
-        for (const auto& [col, v] : buffer[static_cast<std::size_t>(c)]) {
-            inner[at] = col;
-            value[at] = v;
-            ++at;
-        }
-    }
+    detail::gather_chunks<S>(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), csr_rows_per_chunk, buffer, chunks, count, A);
 }
 
 /// \brief The same with storage of its own (for a one-off assembly).

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "shoal/core/parallel.hpp"
+#include "shoal/pressure/csr.hpp"
 
 namespace shoal {
 
@@ -97,17 +98,7 @@ void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::Sparse
             ++count[static_cast<std::size_t>(i) + 1];
         });
     });
-    for (std::size_t i = 0; i < static_cast<std::size_t>(rows); ++i) count[i + 1] += count[i];
-    Z.resize(rows, cols);
-    Z.resizeNonZeros(count.back());
-    std::copy(count.begin(), count.end(), Z.outerIndexPtr());
-    std::size_t at = 0;
-    for (const auto& out : entries)
-        for (const auto& [j, value] : out) {
-            Z.innerIndexPtr()[at] = j;
-            Z.valuePtr()[at] = value;
-            ++at;
-        }
+    gather_chunks<S>(rows, cols, static_cast<std::size_t>(rows_per_chunk), entries, entries.size(), count, Z);
 }
 
 /// Z = X Y for row-major sparse matrices (Gustavson 1978, ACM Trans. Math. Softw. 4:250-269):
