@@ -104,6 +104,44 @@ TEST_CASE("SurfaceBlockAMG: a band of non-Z rows goes to the block solve and BiC
     CHECK(report.iterations <= 10);
 }
 
+// Band rows with a negative row sum, as ConsistentLaplacian's rows next to a free surface can
+// have: in the 80 x 80 banded matrix, every 8th row of the band's third grid row gets the
+// diagonal 0.3 (row sums -2.7 at the grid's edge, -3.7 elsewhere: 9-12 times the diagonal; a
+// dam-break PPE at dx = 0.01 m had a row at -3.1 times, docs/isph_status.md, session 28). The
+// surrogate keeps each row's sum, so such a row is not diagonally dominant in it unless its
+// diagonal is raised to the sum of its off-diagonals' magnitudes. Without that raise GMRES took
+// 24 applications here, and on that dam-break PPE the V-cycle multiplied the residual by about 6
+// per application and GMRES stalled (relative residual 0.05 after 2,000 applications); with it
+// 11 here and 9 there.
+TEST_CASE("SurfaceBlockAMG: isolated band rows with a negative row sum still precondition well", "[pressure][amg]") {
+    Matrix A = poisson(band_grid, band_rows);
+    const int grid_row = band_grid - band_rows + 2;
+    int changed = 0;
+    for (int j = 0; j < band_grid; j += 8) {
+        const int k = grid_row * band_grid + j;
+        A.coeffRef(k, k) = 0.3;
+        double sum = 0;
+        for (Matrix::InnerIterator it(A, k); it; ++it) sum += it.value();
+        changed += sum < -2.5;
+    }
+    shoal::RestartedGMRES<shoal::SurfaceBlockAMG> solver;
+    solver.tolerance = 1e-8;
+    auto row = [&](std::size_t k, auto&& emit) {
+        for (Matrix::InnerIterator it(A, static_cast<Eigen::Index>(k)); it; ++it) emit(static_cast<std::size_t>(it.col()), it.value());
+    };
+    const Vector b = Vector::Ones(A.rows());
+    Vector x = Vector::Zero(A.rows());
+    const auto report = solver.solve<double>(static_cast<std::size_t>(A.rows()), row, b, x);
+    const double residual = (b - A * x).norm() / b.norm();
+    std::printf("Poisson %d x %d, %d band rows with row sum below -2.5: GMRES %d applications (tol 15; 24 without the "
+                "raised surrogate diagonal), residual %.2e (tol 1e-7)\n",
+                band_grid, band_grid, changed, report.iterations, residual);
+    CHECK(changed == band_grid / 8);
+    CHECK(report.converged);
+    CHECK(report.iterations <= 15);
+    CHECK(residual <= 1e-7);
+}
+
 // SurfaceRowsAMG (the 3D default) factorises the band's rows alone: a smaller block, and the
 // coupling to the rows below it left to the multigrid passes around the block solve.
 TEST_CASE("SurfaceRowsAMG: the block is the non-Z rows alone and BiCGSTAB still converges", "[pressure][amg]") {

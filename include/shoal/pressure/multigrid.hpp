@@ -14,7 +14,8 @@
 /// 5,529 unknowns: the V-cycle as an iteration grows the residual by 1.4x per cycle; as a
 /// BiCGSTAB preconditioner 150-190 iterations, no better than Jacobi's 344). So it splits the
 /// work (a multiplicative Schwarz combination): AMG on the Z-matrix surrogate M of A (each row's
-/// positive off-diagonals lumped onto its diagonal, which keeps the row sums), then an exact
+/// positive off-diagonals lumped onto its diagonal, the diagonal then raised where needed to
+/// make the row weakly diagonally dominant: see `surrogate`), then an exact
 /// sparse LU solve of A restricted to the block B of non-Z rows and their neighbours, then AMG
 /// again:  z1 = M_amg^-1 r,  z2 = z1 + E_B A_BB^-1 E_B^T (r - A z1),  z = z2 + M_amg^-1 (r - A z2).
 /// Dam break (ConsistentISPH, BiCGSTAB to 1e-6, one thread; two Jacobi sweeps, as measured in
@@ -731,13 +732,23 @@ public:
 
 private:
     // The surrogate M of A: each block row's positive off-diagonals, and those smaller than
-    // surrogate_drop x its largest, lumped onto its diagonal.
+    // surrogate_drop x its largest, lumped onto its diagonal, and that diagonal then raised to at
+    // least the sum of the row's remaining off-diagonal magnitudes (weak diagonal dominance).
+    // Lumping keeps the row sum, and a two-ring row can have a negative one. On a state of the
+    // dam break at dx = 0.01 m (cubic spline, t = 0.95 s, 21,481 unknowns; reached by a run with
+    // an experimental kept hierarchy, and failing the same way from a fresh solver) 792 rows did,
+    // the worst at -3.1 times its diagonal; the V-cycle on that surrogate grew the residual about
+    // 6x per application, and GMRES stalled at a relative residual of 0.05 after 2,000
+    // applications. With the raise it converges in 9. PPEs captured from steps 5, 400 and 800 of
+    // the same dam break (worst row sums -0.13 to -0.61 times the diagonal) take the same 6, 9
+    // and 11 applications as without it. The block's exact solve takes those rows as they are in
+    // A (docs/isph_status.md, session 28).
     // (Results are written into an argument: Eigen 3.4's SparseMatrix has no move assignment.)
     void surrogate(const matrix_type& A, const std::vector<unsigned char>& in_block, matrix_type& M) const {
         M = A;
         for (int i = 0; i < static_cast<int>(M.rows()); ++i) {
             if (!in_block[static_cast<std::size_t>(i)]) continue;
-            S lumped = 0, largest = 0;
+            S lumped = 0, largest = 0, negative = 0;
             S* diagonal = nullptr;
             if (surrogate_drop > 0)
                 for (typename matrix_type::InnerIterator it(M, i); it; ++it)
@@ -749,9 +760,11 @@ private:
                 else if (it.value() > S(0) || -it.value() < weak) {
                     lumped += it.value();
                     it.valueRef() = S(0);
+                } else {
+                    negative -= it.value();
                 }
             }
-            *diagonal += lumped;
+            *diagonal = std::max(*diagonal + lumped, negative);
         }
         M.prune(S(0));
     }
