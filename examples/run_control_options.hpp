@@ -25,8 +25,8 @@ inline shoal::CommandLine& declare_run_control(shoal::CommandLine& cli, RunContr
         .integer("ppe-refactor-every", rc.ppe_refactor_every,
                  "ISPH: pressure solves one preconditioner set-up serves (1: a fresh one every step, restarts bit-identical)", 1, 1000)
         .integer("ppe-hierarchy-reuse", rc.ppe_hierarchy_reuse,
-                 "ISPH: pressure set-ups one multigrid hierarchy serves (1: a new one every step; above 1 a restart agrees with "
-                 "the uninterrupted run to the solver's tolerance, not bit for bit)",
+                 "ISPH: pressure set-ups one multigrid hierarchy serves, kept through the particles (1: a new one every step; "
+                 "checkpoints wait for a step that builds a new one, so restarts stay bit-identical)",
                  1, 1000)
         .choice("ppe-krylov", rc.ppe_krylov,
                 "ISPH: the pressure solve's Krylov method: gmres, bicgstab, or auto (the composition's own: gmres with the multigrid "

@@ -220,6 +220,12 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
     double next_output = options.output_every > 0 ? detail::next_multiple(t0, options.output_every) : options.t_end;
     double next_checkpoint = options.checkpoint_every > 0 ? detail::next_multiple(t0, options.checkpoint_every) : options.t_end * 2;
     const std::string signature = checkpoint_signature<Solver>();
+    // Checkpoints (periodic and on a signal) wait for a step count that is a multiple of the
+    // solver's restart alignment (ISPH with a kept multigrid hierarchy: the steps that build a
+    // new one), so that a run restarted from one continues bit-identically.
+    std::size_t alignment = 1;
+    if constexpr (requires { solver.restart_alignment(); }) alignment = std::max<std::size_t>(1, solver.restart_alignment());
+    bool checkpoint_due = false;
     std::optional<typename Solver::state_type> last_good;  // the state before the step, when failure_file is set
     on_output(static_cast<const typename Solver::state_type&>(state));
     const std::size_t first_step = state.step;
@@ -264,11 +270,16 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
             on_output(static_cast<const typename Solver::state_type&>(state));
             next_output = detail::next_multiple(state.time, options.output_every);
         }
+        const bool aligned = state.step % alignment == 0;
         if (state.time >= next_checkpoint - eps) {
-            write_checkpoint(options.checkpoint_file, state, signature);
+            checkpoint_due = true;
             next_checkpoint = detail::next_multiple(state.time, options.checkpoint_every);
         }
-        if (const int signal_number = detail::stop_signal) {
+        if (checkpoint_due && aligned) {
+            write_checkpoint(options.checkpoint_file, state, signature);
+            checkpoint_due = false;
+        }
+        if (const int signal_number = detail::stop_signal; signal_number != 0 && aligned) {
             detail::stop_signal = 0;
             std::string where;
             if (!options.checkpoint_file.empty()) {
@@ -288,6 +299,9 @@ RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOpti
                          options.t_end, state.step, dt, 100 * done, done > 0 ? elapsed * (1 - done) / done : 0.0);
         }
     }
+    // A checkpoint still waiting for an aligned step when the run ends is written now (a restart
+    // from it agrees with a longer run to the solver's tolerance, not bit for bit).
+    if (checkpoint_due) write_checkpoint(options.checkpoint_file, state, signature);
     on_output(static_cast<const typename Solver::state_type&>(state));
     summary.steps = state.step - first_step;
     summary.sim_time = state.time;

@@ -60,8 +60,8 @@ shoal::RunOptions run_to(double t_end, const fs::path& checkpoint = {}) {
 }
 
 template <class Solver>
-void check_restart(const char* label, typename Solver::Options o) {
-    o.sph.dx = 0.1;
+void check_restart(const char* label, typename Solver::Options o, double dx = 0.1) {
+    o.sph.dx = dx;
     const fs::path file = scratch(std::string(label) + ".ckp");
     fs::remove(file);
     const double t_end = 0.3;
@@ -122,6 +122,30 @@ TEST_CASE("a restarted WCSPH run with Verlet time stepping is bit-identical to a
 TEST_CASE("a restarted ISPH run is bit-identical to an uninterrupted one", "[io][checkpoint]") {
     using Solver = shoal::ConsistentISPH<2, double>;
     check_restart<Solver>("isph", Solver::Options{});
+}
+
+// At dx = 0.05 m the pressure system (about 1,000 unknowns) is above the multigrid's coarse
+// size, so ConsistentISPH keeps its hierarchy through the particles for up to 4 set-ups
+// (KrylovSolver::hierarchy_reuse). The run defers its checkpoints to a step count that is a
+// multiple of 4, where a new hierarchy is built whether or not the solver is fresh.
+TEST_CASE("a restarted ISPH run with a kept multigrid hierarchy is bit-identical to an uninterrupted one", "[io][checkpoint]") {
+    using Solver = shoal::ConsistentISPH<2, double>;
+    Solver::Options o;
+    o.sph.dx = 0.05;
+    {  // the hierarchy is kept in this scene
+        auto state = dam_break<Solver>(o);
+        Solver solver(o);
+        int kept = 0;
+        for (int k = 0; k < 8; ++k) {
+            solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state)));
+            kept += solver.last_solve().hierarchy_kept;
+        }
+        std::printf("isph, dx = 0.05 m: restart alignment %zu steps, hierarchy kept in %d of the first 8 steps (expected 6)\n",
+                    solver.restart_alignment(), kept);
+        CHECK(solver.restart_alignment() == 4);
+        CHECK(kept == 6);
+    }
+    check_restart<Solver>("isph-kept-hierarchy", o, 0.05);
 }
 
 TEST_CASE("bad checkpoints are refused with a clear error", "[io][checkpoint]") {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -189,6 +190,55 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy preconditions a changed m
     }
     preconditioner.compute(poisson(band_grid - 10, band_rows));  // another size: a new hierarchy
     CHECK_FALSE(preconditioner.hierarchy_kept());
+}
+
+// compute(A, previous): the ISPH solver's unknowns follow the particles, which leave the system
+// and return, so a kept hierarchy must follow a renumbering. The banded matrix with its unknowns
+// shuffled (new unknown k is old unknown previous[k]): the kept hierarchy preconditions it as the
+// original set-up preconditions the original matrix, vector for vector up to the rounding of sums
+// taken in another order. Without the mapping (compute(A) keeps unknown k as unknown k) the same
+// hierarchy would be that of a scrambled matrix.
+TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy follows renumbered unknowns", "[pressure][amg]") {
+    const Matrix A = poisson(band_grid, band_rows);
+    const auto n = static_cast<int>(A.rows());
+    std::vector<int> previous(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) previous[static_cast<std::size_t>(k)] = k;
+    std::mt19937 shuffle_seed(7);
+    std::shuffle(previous.begin(), previous.end(), shuffle_seed);
+    std::vector<int> new_of(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) new_of[static_cast<std::size_t>(previous[static_cast<std::size_t>(k)])] = k;
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int i = 0; i < n; ++i)
+        for (Matrix::InnerIterator it(A, i); it; ++it)
+            entries.emplace_back(new_of[static_cast<std::size_t>(i)], new_of[static_cast<std::size_t>(it.col())], it.value());
+    Matrix shuffled(n, n);
+    shuffled.setFromTriplets(entries.begin(), entries.end());
+
+    shoal::SurfaceBlockAMG<double> original, kept;
+    original.compute(A);
+    kept.hierarchy_reuse = 2;
+    kept.compute(A);
+    kept.compute(shuffled, previous);
+    REQUIRE(kept.info() == Eigen::Success);
+    Vector r(n);
+    for (int k = 0; k < n; ++k) r[k] = std::sin(0.37 * k) + 0.5;
+    Vector r_shuffled(n);
+    for (int k = 0; k < n; ++k) r_shuffled[k] = r[previous[static_cast<std::size_t>(k)]];
+    const Vector z = original.solve(r), z_shuffled = kept.solve(r_shuffled);
+    double difference = 0;
+    for (int k = 0; k < n; ++k) difference = std::max(difference, std::abs(z_shuffled[k] - z[previous[static_cast<std::size_t>(k)]]));
+    difference /= z.cwiseAbs().maxCoeff();
+    std::printf("shuffled %d unknowns: hierarchy kept %d, preconditioned vector against the original's: largest difference %.2e "
+                "(relative to its largest entry; tol 1e-10)\n",
+                n, static_cast<int>(kept.hierarchy_kept()), difference);
+    CHECK(kept.hierarchy_kept());
+    CHECK(difference < 1e-10);
+    // Fewer than 9/10 of the unknowns continuing old ones: a new hierarchy.
+    std::vector<int> mostly_new(previous);
+    for (std::size_t k = 0; k < mostly_new.size(); k += 5) mostly_new[k] = -1;
+    kept.compute(shuffled, previous);
+    kept.compute(shuffled, mostly_new);
+    CHECK_FALSE(kept.hierarchy_kept());
 }
 
 // At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own

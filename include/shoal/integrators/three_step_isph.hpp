@@ -169,6 +169,24 @@ public:
     void particles_removed(std::span<const std::ptrdiff_t> new_index) {
         renumber(moving_, new_index);
         initialised_ = false;
+        if (previous_unknown_of_.size() == new_index.size()) {  // the last solve's unknowns, renumbered with their particles
+            std::vector<std::ptrdiff_t> kept;
+            for (std::size_t i = 0; i < new_index.size(); ++i)
+                if (new_index[i] >= 0) kept.push_back(previous_unknown_of_[i]);
+            previous_unknown_of_.swap(kept);
+        }
+    }
+
+    /// \brief Steps between the pressure preconditioner's fresh set-ups: a multigrid hierarchy
+    /// kept through the particles (`KrylovSolver::hierarchy_reuse`) is built anew in every step
+    /// that starts at a multiple of this step count. A checkpoint taken at such a step count
+    /// (`shoal::run` defers its checkpoints to one) restarts bit-identically, because the
+    /// restarted solver, which has no hierarchy yet, builds the same one. 1 without a kept hierarchy.
+    [[nodiscard]] std::size_t restart_alignment() const {
+        if constexpr (requires { PressureSolver::keeps_hierarchy; options_.pressure.hierarchy_reuse; }) {
+            if constexpr (PressureSolver::keeps_hierarchy) return static_cast<std::size_t>(std::max(1, options_.pressure.hierarchy_reuse));
+        }
+        return 1;
     }
 
     /// \brief Stability limits: CFL (C h/|V|max), viscous (0.125 h^2 rho0/mu_max), body force (0.25 sqrt(h/|g|)).
@@ -627,7 +645,19 @@ private:
                 }
             };
             const int previous_iterations = round == 0 ? 0 : last_solve_.iterations;
-            last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x);
+            // Unknown k's place in the last solve, through its particle, so that a multigrid
+            // hierarchy can be kept (restart_alignment: none is kept into a step that starts at
+            // a multiple of it; a later round of this step continues this step's first).
+            continuity_.clear();
+            if (previous_unknown_of_.size() == n && (round > 0 || (step - 1) % restart_alignment() != 0)) {
+                continuity_.resize(nu);
+                for (std::size_t k = 0; k < nu; ++k) continuity_[k] = static_cast<int>(previous_unknown_of_[particle_of_[k]]);
+            }
+            if constexpr (requires { options_.pressure.template solve<ppe_scalar>(nu, row, b, x, std::span<const int>(continuity_)); })
+                last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x, std::span<const int>(continuity_));
+            else
+                last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x);
+            previous_unknown_of_.assign(unknown_of_.begin(), unknown_of_.begin() + static_cast<std::ptrdiff_t>(n));
             last_solve_.iterations += previous_iterations;
             if (!last_solve_.converged) {
                 std::string worst;
@@ -813,6 +843,8 @@ private:
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;
+    std::vector<std::ptrdiff_t> previous_unknown_of_;  // unknown_of_ of the last pressure solve (empty before the first)
+    std::vector<int> continuity_;                      // per unknown, its index in the last solve (see solve_pressure)
     std::vector<unsigned char> wall_released_, consistent_rows_, truncated_, band_seed_, droplet_, wall_contact_;
     std::size_t last_wall_contacts_ = 0;
     std::vector<std::size_t> droplet_cluster_;

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -137,12 +138,13 @@ struct KrylovSolver {
     int fill_factor = 5;
     int refactor_every = 1;      ///< solves one preconditioner serves (see above)
     /// SurfaceBlockAMG / SurfaceRowsAMG only: set-ups one multigrid hierarchy serves (their
-    /// `hierarchy_reuse`; the block's LU and the finest level are new every set-up). A solve
-    /// that does not converge with a kept hierarchy is repeated with a new one. Above 1 a run
-    /// restarted from a checkpoint (which starts with a new hierarchy) agrees with the
-    /// uninterrupted one to the solver's tolerance, not bit for bit. Default 1: on the dam break
-    /// 4 gains only before the impact (docs/benchmarks.md, session 23).
-    int hierarchy_reuse = 1;
+    /// `hierarchy_reuse`; the block's LU and the finest level are new every set-up), kept only
+    /// through a mapping of the unknowns (the `solve` overload with `previous`: the ISPH solver
+    /// maps them through the particles). A solve that does not converge with a kept hierarchy is
+    /// repeated with a new one. The ISPH solver builds a new hierarchy in every step that starts
+    /// at a multiple of this count and `shoal::run` puts its checkpoints there, so restarts stay
+    /// bit-identical (ThreeStepISPH::restart_alignment). Default 4 (docs/benchmarks.md, session 28).
+    int hierarchy_reuse = 4;
 
     void validate() const {
         require_in_range("tolerance", tolerance, 1e-14, 0.5);
@@ -155,9 +157,22 @@ struct KrylovSolver {
         if (hierarchy_reuse < 1) throw_invalid("hierarchy_reuse", hierarchy_reuse, "integer >= 1");
     }
 
+    /// Whether the preconditioner keeps a multigrid hierarchy between set-ups (`hierarchy_reuse`).
+    static constexpr bool keeps_hierarchy = requires(Precond<double> p) { p.hierarchy_reuse = 1; };
+
+    /// Solves the system of `n` unknowns whose rows `row` visits. No relation to the previous
+    /// solve's unknowns is known, so a multigrid hierarchy is not kept (see the overload).
     template <class S, class RowVisitor>
     SolveReport solve(std::size_t n, RowVisitor&& row, const Eigen::Matrix<S, Eigen::Dynamic, 1>& b,
                       Eigen::Matrix<S, Eigen::Dynamic, 1>& x) {
+        return solve<S>(n, std::forward<RowVisitor>(row), b, x, std::span<const int>{});
+    }
+    /// The same, where unknown k is unknown previous[k] of the previous solve (-1: new; empty:
+    /// unrelated). A preconditioner with a multigrid hierarchy keeps it through that mapping for
+    /// up to `hierarchy_reuse` set-ups (`BasicSurfaceBlockAMG::compute(A, previous)`).
+    template <class S, class RowVisitor>
+    SolveReport solve(std::size_t n, RowVisitor&& row, const Eigen::Matrix<S, Eigen::Dynamic, 1>& b,
+                      Eigen::Matrix<S, Eigen::Dynamic, 1>& x, std::span<const int> previous) {
         SolveReport report;
         report.unknowns = n;
         if (n == 0) return report;
@@ -171,14 +186,14 @@ struct KrylovSolver {
             const int failed_iterations = report.iterations;
             x = guess;
             cache.preconditioner.reset();  // a new one: nothing kept from earlier set-ups
-            cache.build(A, drop, fill, hierarchy_reuse);
+            cache.build(A, drop, fill, hierarchy_reuse, {});
             report.factorised = true;
             report.hierarchy_kept = false;
             iterate(A, b, x, cache, report);
             report.iterations += failed_iterations;
         };
         const bool reused = cache.ready && cache.unknowns == n && cache.uses < refactor_every;
-        if (!reused) cache.build(A, drop_tolerance, fill_factor, hierarchy_reuse);
+        if (!reused) cache.build(A, drop_tolerance, fill_factor, hierarchy_reuse, previous);
         report.factorised = !reused;
         report.hierarchy_kept = !reused && cache.kept_hierarchy();
         iterate(A, b, x, cache, report);
@@ -219,7 +234,8 @@ private:
 
         // Sets the preconditioner up for A: a new one, or the existing one again where it keeps
         // something between set-ups (a multigrid hierarchy).
-        void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill, int hierarchy_reuse) {
+        void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill, int hierarchy_reuse,
+                   std::span<const int> previous) {
             if constexpr (has_hierarchy) {
                 if (!preconditioner) preconditioner = std::make_unique<Precond<S>>();
                 preconditioner->hierarchy_reuse = hierarchy_reuse;
@@ -230,7 +246,10 @@ private:
                 preconditioner->setDroptol(static_cast<S>(drop));
                 preconditioner->setFillfactor(fill);
             }
-            preconditioner->compute(A);
+            if constexpr (has_hierarchy)
+                preconditioner->compute(A, previous);
+            else
+                preconditioner->compute(A);
             unknowns = static_cast<std::size_t>(A.rows());
             uses = 0;
             ready = preconditioner->info() == Eigen::Success;
@@ -241,7 +260,7 @@ private:
         }
     };
     static constexpr bool has_thresholds = requires(Precond<double> p) { p.setDroptol(1.0); };
-    static constexpr bool has_hierarchy = requires(Precond<double> p) { p.hierarchy_reuse = 1; };
+    static constexpr bool has_hierarchy = keeps_hierarchy;
     static constexpr double near_exact_drop = 1e-12;  // Eigen's own ILUT defaults
     static constexpr int near_exact_fill = 10;
 

@@ -40,6 +40,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "shoal/core/parallel.hpp"
@@ -244,17 +245,43 @@ public:
         coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));  // the coarsest level: a direct solve
     }
 
-    /// Keeps the hierarchy (prolongators, coarse operators, coarse LU) and replaces only the
-    /// finest level's matrix, which the smoothing and the fine-level residual use. Returns false,
+    /// Keeps the hierarchy (prolongators, coarse operators, coarse LU, the finest smoother's
+    /// weight) and replaces only the finest level's matrix, which the smoothing and the
+    /// fine-level residual use; unknown k of A is unknown k of the matrix before. Returns false,
     /// changing nothing, when there is no hierarchy to keep or A has another size.
     bool refresh_finest(matrix_type&& A) {
         if (levels_.size() < 2 || info_ != Eigen::Success || A.rows() != levels_.front().A.rows()) return false;
-        vector_type inv_diag = A.diagonal().cwiseInverse();
-        if (!inv_diag.allFinite()) return false;
-        levels_.front().A.swap(A);
-        levels_.front().inv_diag.swap(inv_diag);
+        return replace_finest(A);
+    }
+    /// The same for unknowns that have been renumbered, added and removed: unknown k of A is
+    /// unknown previous[k] of the matrix before, or new where previous[k] < 0 (the ISPH solver's
+    /// unknowns, which follow the particles as they leave the system and return). Row k of the
+    /// finest prolongator becomes that unknown's old row (empty for a new one, which the
+    /// smoothing alone then reaches). Returns false, changing nothing, when there is no hierarchy,
+    /// `previous` does not have one entry per row of A, or fewer than `least_continued` of the
+    /// unknowns continue an old one.
+    bool refresh_finest(matrix_type&& A, std::span<const int> previous) {
+        if (levels_.size() < 2 || info_ != Eigen::Success || static_cast<Eigen::Index>(previous.size()) != A.rows()) return false;
+        Level& finest = levels_.front();
+        const auto old_rows = finest.P.rows();
+        const auto continued = std::count_if(previous.begin(), previous.end(), [&](int k) { return k >= 0 && k < old_rows; });
+        if (static_cast<double>(continued) < least_continued * static_cast<double>(A.rows())) return false;
+        matrix_type P(A.rows(), finest.P.cols());
+        P.reserve(finest.P.nonZeros() + A.rows());
+        for (Eigen::Index k = 0; k < A.rows(); ++k) {
+            P.startVec(k);
+            const int old = previous[static_cast<std::size_t>(k)];
+            if (old < 0 || old >= old_rows) continue;
+            for (typename matrix_type::InnerIterator it(finest.P, old); it; ++it) P.insertBack(k, it.col()) = it.value();
+        }
+        P.finalize();
+        if (!replace_finest(A)) return false;
+        finest.P.swap(P);
+        finest.R = finest.P.transpose();
         return true;
     }
+    /// The share of the unknowns that must continue old ones for `refresh_finest` to keep the hierarchy.
+    static constexpr double least_continued = 0.9;
 
     /// One V-cycle from a zero guess. Not reentrant: it works in the instance's own storage.
     vector_type solve(const vector_type& b) const {
@@ -463,6 +490,14 @@ private:
     static bool coarsens(const Level& level, const std::vector<int>& agg, int aggregates) {
         return !agg.empty() && aggregates < level.A.rows() * 9 / 10;
     }
+    // The finest level's matrix and inverse diagonal become A's (false, changing nothing, for a zero diagonal entry).
+    bool replace_finest(matrix_type& A) {
+        vector_type inv_diag = A.diagonal().cwiseInverse();
+        if (!inv_diag.allFinite()) return false;
+        levels_.front().A.swap(A);
+        levels_.front().inv_diag.swap(inv_diag);
+        return true;
+    }
     bool invert_diagonal(Level& level) {
         level.inv_diag = level.A.diagonal().cwiseInverse();
         if (!level.inv_diag.allFinite()) info_ = Eigen::NumericalIssue;
@@ -626,7 +661,44 @@ public:
     /// threads: 214 against 205 s). 1: a new hierarchy every set-up.
     int hierarchy_reuse = 1;
 
-    BasicSurfaceBlockAMG& compute(const matrix_type& A) {
+    /// Sets up for A. Within `hierarchy_reuse` set-ups of the last full one, and with as many
+    /// unknowns, it keeps the multigrid hierarchy for A's unknowns as numbered (the caller's
+    /// promise that unknown k is the same as before).
+    BasicSurfaceBlockAMG& compute(const matrix_type& A) { return set_up(A, nullptr); }
+    /// The same for unknowns that follow something that moves: unknown k of A is unknown
+    /// previous[k] of the last set-up's matrix (-1: new; see `AggregationAMG::refresh_finest`).
+    /// An empty `previous` (no relation to the last set-up) builds a new hierarchy.
+    BasicSurfaceBlockAMG& compute(const matrix_type& A, std::span<const int> previous) { return set_up(A, &previous); }
+
+    vector_type solve(const vector_type& r) const {
+        if (direct_) return lu_.solve(r);
+        vector_type z = amg_.solve(r);
+        if (block_.empty()) return z;
+        // The residual r - A z on the block's rows only (the rest is not used), then on all rows
+        // (in the instance's storage: this is not reentrant either).
+        const auto size = static_cast<Eigen::Index>(block_.size());
+        local_.resize(size);
+        const Eigen::Index block_nonzeros = size * (A_.nonZeros() / std::max<Eigen::Index>(A_.rows(), 1));
+        detail::for_rows(size, block_nonzeros > detail::parallel_nonzeros, [&](Eigen::Index k) {
+            const int i = block_[static_cast<std::size_t>(k)];
+            local_[k] = r[i] - detail::row_times(A_, i, z);
+        });
+        correction_ = lu_.solve(local_);
+        for (Eigen::Index k = 0; k < size; ++k) z[block_[static_cast<std::size_t>(k)]] += correction_[k];
+        residual_.resize(A_.rows());
+        detail::for_rows(A_.rows(), A_.nonZeros() > detail::parallel_nonzeros,
+                         [&](Eigen::Index i) { residual_[i] = r[i] - detail::row_times(A_, i, z); });
+        z += amg_.solve(residual_);
+        return z;
+    }
+    Eigen::ComputationInfo info() const { return info_; }
+    std::size_t block_size() const { return block_.size(); }
+    /// Whether the last `compute` kept an earlier multigrid hierarchy (see `hierarchy_reuse`).
+    bool hierarchy_kept() const { return hierarchy_kept_; }
+
+private:
+    // compute's work; previous: null for the numbered unknowns of compute(A).
+    BasicSurfaceBlockAMG& set_up(const matrix_type& A, const std::span<const int>* previous) {
         const auto n = static_cast<int>(A.rows());
         // The block: the non-Z rows (a positive off-diagonal) and, WithNeighbours, every unknown
         // their rows reach.
@@ -680,7 +752,8 @@ public:
                          A_ = A;
                          if (!block_.empty()) block_matrix(A, position, B);
                      });
-        const bool keep = hierarchy_age_ < hierarchy_reuse && amg_.refresh_finest(std::move(M));
+        const bool keep = hierarchy_age_ < hierarchy_reuse &&
+                          (previous ? amg_.refresh_finest(std::move(M), *previous) : amg_.refresh_finest(std::move(M)));
         const bool fresh = !keep && amg_.set_finest(std::move(M));
         S lambda = 1;
         bool block_ok = true;
@@ -704,33 +777,6 @@ public:
         return *this;
     }
 
-    vector_type solve(const vector_type& r) const {
-        if (direct_) return lu_.solve(r);
-        vector_type z = amg_.solve(r);
-        if (block_.empty()) return z;
-        // The residual r - A z on the block's rows only (the rest is not used), then on all rows
-        // (in the instance's storage: this is not reentrant either).
-        const auto size = static_cast<Eigen::Index>(block_.size());
-        local_.resize(size);
-        const Eigen::Index block_nonzeros = size * (A_.nonZeros() / std::max<Eigen::Index>(A_.rows(), 1));
-        detail::for_rows(size, block_nonzeros > detail::parallel_nonzeros, [&](Eigen::Index k) {
-            const int i = block_[static_cast<std::size_t>(k)];
-            local_[k] = r[i] - detail::row_times(A_, i, z);
-        });
-        correction_ = lu_.solve(local_);
-        for (Eigen::Index k = 0; k < size; ++k) z[block_[static_cast<std::size_t>(k)]] += correction_[k];
-        residual_.resize(A_.rows());
-        detail::for_rows(A_.rows(), A_.nonZeros() > detail::parallel_nonzeros,
-                         [&](Eigen::Index i) { residual_[i] = r[i] - detail::row_times(A_, i, z); });
-        z += amg_.solve(residual_);
-        return z;
-    }
-    Eigen::ComputationInfo info() const { return info_; }
-    std::size_t block_size() const { return block_.size(); }
-    /// Whether the last `compute` kept an earlier multigrid hierarchy (see `hierarchy_reuse`).
-    bool hierarchy_kept() const { return hierarchy_kept_; }
-
-private:
     // The surrogate M of A: each block row's positive off-diagonals, and those smaller than
     // surrogate_drop x its largest, lumped onto its diagonal, and that diagonal then raised to at
     // least the sum of the row's remaining off-diagonal magnitudes (weak diagonal dominance).
