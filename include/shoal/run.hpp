@@ -173,9 +173,10 @@ void apply_outflow(Solver& solver, State& state, RunSummary& summary) {
 }
 }  // namespace detail
 
-/// \brief While alive, SIGINT and SIGTERM ask `run` to stop after the current step: it writes a
-/// final checkpoint (when it keeps them) and throws `interrupted`. The previous handlers come
-/// back on destruction.
+/// \brief While alive, SIGINT and SIGTERM ask `run` to stop after the current step (or, for a
+/// solver with a restart alignment, the first step count that is a multiple of it: at most 3
+/// more ISPH steps by default): it writes a final checkpoint (when it keeps them) and throws
+/// `interrupted`. The previous handlers come back on destruction.
 class StopOnSignals {
 public:
     StopOnSignals() : old_int_(std::signal(SIGINT, detail::record_stop_signal)), old_term_(std::signal(SIGTERM, detail::record_stop_signal)) {}
@@ -196,6 +197,8 @@ private:
 /// without a sliver of a step) and at the end.
 /// On a domain with outflow axes, the fluid particles a step carries beyond their bounds are
 /// removed after it (boundary/outflow.hpp), before outputs and checkpoints see the state.
+/// Checkpoints fall on step counts that are multiples of the solver's `restart_alignment()`
+/// where it has one (ThreeStepISPH), so that a restart is bit-identical to the uninterrupted run.
 template <class Solver, class OnOutput>
 RunSummary run(Solver& solver, typename Solver::state_type& state, const RunOptions& options, OnOutput&& on_output) {
     options.validate();

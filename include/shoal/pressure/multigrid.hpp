@@ -651,14 +651,20 @@ public:
     double surrogate_drop = WithNeighbours ? 0.0 : 0.02;
     /// Set-ups one multigrid hierarchy serves. The particles move a fraction of dx per step, so
     /// the coarse levels of one step's surrogate still precondition the next steps' well: a
-    /// `compute` within this many of the last full set-up, with the same number of unknowns,
-    /// replaces only the finest level's matrix (`AggregationAMG::refresh_finest`); the block's LU
-    /// is new every time. Measured (ConsistentISPH dam break, docs/benchmarks.md, session 23):
+    /// `compute` within this many of the last full set-up, with the same number of unknowns
+    /// (`compute(A)`) or with most unknowns continuing old ones (`compute(A, previous)`), replaces
+    /// only the finest level's matrix and, when mapped, its prolongator's rows
+    /// (`AggregationAMG::refresh_finest`); the block's LU is new every time. The ISPH solver maps
+    /// the unknowns through the particles (KrylovSolver::hierarchy_reuse, default 4 there; in the
+    /// bench's dam-break step 11-12 % faster, over the dam-break second no change: docs/benchmarks.md,
+    /// session 28). Measured with the unmapped reuse (ConsistentISPH dam break, session 23):
     /// at dx = 0.01 m, one thread, the first 0.15 s take 8.5-10.7 s with 4 against 12.1-13.8 s
     /// with 1 (4.41 against 4.40 iterations per step); over the whole second the number of
     /// unknowns changes nearly every step after the impact (flagged surface, removed particles)
     /// and the gain is gone (dx = 0.02 m, one thread: 39.1 against 40.3 s; dx = 0.01 m, two
-    /// threads: 214 against 205 s). 1: a new hierarchy every set-up.
+    /// threads: 214 against 205 s); index-matched on the splash (from t = 0.8 s at dx = 0.01 m)
+    /// the kept hierarchies took 41.9 GMRES applications per step instead of 9.9 (session 28).
+    /// 1: a new hierarchy every set-up.
     int hierarchy_reuse = 1;
 
     /// Sets up for A. Within `hierarchy_reuse` set-ups of the last full one, and with as many
