@@ -656,7 +656,7 @@ public:
     /// only the finest level's matrix and, when mapped, its prolongator's rows
     /// (`AggregationAMG::refresh_finest`); the block's LU is new every time. The ISPH solver maps
     /// the unknowns through the particles (KrylovSolver::hierarchy_reuse, default 4 there; in the
-    /// bench's dam-break step 11-12 % faster, over the dam-break second no change: docs/benchmarks.md,
+    /// bench's dam-break step 11-23 % faster, over the dam-break second no change: docs/benchmarks.md,
     /// session 28). Measured with the unmapped reuse (ConsistentISPH dam break, session 23):
     /// at dx = 0.01 m, one thread, the first 0.15 s take 8.5-10.7 s with 4 against 12.1-13.8 s
     /// with 1 (4.41 against 4.40 iterations per step); over the whole second the number of
