@@ -233,10 +233,12 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy follows renumbered unknow
                 n, static_cast<int>(kept.hierarchy_kept()), difference);
     CHECK(kept.hierarchy_kept());
     CHECK(difference < 1e-10);
-    // Fewer than 9/10 of the unknowns continuing old ones: a new hierarchy.
-    std::vector<int> mostly_new(previous);
-    for (std::size_t k = 0; k < mostly_new.size(); k += 5) mostly_new[k] = -1;
-    kept.compute(shuffled, previous);
+    // Fewer than 9/10 of the unknowns continuing old ones (every 5th new): a new hierarchy. The
+    // first compute builds one (its reuse count is spent), so that only the share decides the second.
+    std::vector<int> mostly_new(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) mostly_new[static_cast<std::size_t>(k)] = k % 5 == 0 ? -1 : k;
+    kept.compute(shuffled);
+    REQUIRE_FALSE(kept.hierarchy_kept());
     kept.compute(shuffled, mostly_new);
     CHECK_FALSE(kept.hierarchy_kept());
 }
