@@ -657,7 +657,7 @@ private:
                 last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x, std::span<const int>(continuity_));
             else
                 last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x);
-            previous_unknown_of_.assign(unknown_of_.begin(), unknown_of_.begin() + static_cast<std::ptrdiff_t>(n));
+            previous_unknown_of_ = unknown_of_;
             last_solve_.iterations += previous_iterations;
             if (!last_solve_.converged) {
                 std::string worst;

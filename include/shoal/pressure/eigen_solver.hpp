@@ -236,7 +236,7 @@ private:
         // something between set-ups (a multigrid hierarchy).
         void build(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& A, double drop, int fill, int hierarchy_reuse,
                    std::span<const int> previous) {
-            if constexpr (has_hierarchy) {
+            if constexpr (keeps_hierarchy) {
                 if (!preconditioner) preconditioner = std::make_unique<Precond<S>>();
                 preconditioner->hierarchy_reuse = hierarchy_reuse;
             } else {
@@ -246,7 +246,7 @@ private:
                 preconditioner->setDroptol(static_cast<S>(drop));
                 preconditioner->setFillfactor(fill);
             }
-            if constexpr (has_hierarchy)
+            if constexpr (keeps_hierarchy)
                 preconditioner->compute(A, previous);
             else
                 preconditioner->compute(A);
@@ -255,12 +255,11 @@ private:
             ready = preconditioner->info() == Eigen::Success;
         }
         bool kept_hierarchy() const {
-            if constexpr (has_hierarchy) return preconditioner && preconditioner->hierarchy_kept();
+            if constexpr (keeps_hierarchy) return preconditioner && preconditioner->hierarchy_kept();
             return false;
         }
     };
     static constexpr bool has_thresholds = requires(Precond<double> p) { p.setDroptol(1.0); };
-    static constexpr bool has_hierarchy = keeps_hierarchy;
     static constexpr double near_exact_drop = 1e-12;  // Eigen's own ILUT defaults
     static constexpr int near_exact_fill = 10;
 

@@ -263,15 +263,15 @@ public:
     bool refresh_finest(matrix_type&& A, std::span<const int> previous) {
         if (levels_.size() < 2 || info_ != Eigen::Success || static_cast<Eigen::Index>(previous.size()) != A.rows()) return false;
         Level& finest = levels_.front();
-        const auto old_rows = finest.P.rows();
-        const auto continued = std::count_if(previous.begin(), previous.end(), [&](int k) { return k >= 0 && k < old_rows; });
+        auto continues = [rows = finest.P.rows()](int old) { return old >= 0 && old < rows; };
+        const auto continued = std::count_if(previous.begin(), previous.end(), continues);
         if (static_cast<double>(continued) < least_continued * static_cast<double>(A.rows())) return false;
         matrix_type P(A.rows(), finest.P.cols());
         P.reserve(finest.P.nonZeros() + A.rows());
         for (Eigen::Index k = 0; k < A.rows(); ++k) {
             P.startVec(k);
             const int old = previous[static_cast<std::size_t>(k)];
-            if (old < 0 || old >= old_rows) continue;
+            if (!continues(old)) continue;
             for (typename matrix_type::InnerIterator it(finest.P, old); it; ++it) P.insertBack(k, it.col()) = it.value();
         }
         P.finalize();
