@@ -22,7 +22,7 @@ shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighb
 shoal_add_test_suite(test_scenes scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp)
 shoal_add_test_suite(test_integrators integrators/test_isph_components.cpp integrators/test_reproducibility.cpp integrators/test_failure_diagnostics.cpp
                      integrators/test_wall_contact.cpp integrators/test_outflow.cpp integrators/test_shifting.cpp pressure/test_multigrid.cpp
-                     pressure/test_gmres.cpp)
+                     pressure/test_gmres.cpp pressure/test_symmetric_pattern_lu.cpp)
 shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp operators/test_shear_rate.cpp)
 shoal_add_test_suite(test_io io/test_checkpoint.cpp io/test_cli.cpp)
 

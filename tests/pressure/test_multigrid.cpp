@@ -171,6 +171,10 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy preconditions a changed m
     const std::vector<Matrix> matrices{changed(band_rows, 0.0), changed(band_rows + 1, 1.0), changed(band_rows + 2, 2.0),
                                        changed(band_rows + 2, 3.0)};
     const std::vector<bool> expected_kept{false, true, true, false};
+    // The block's elimination order is carried where the hierarchy is kept and 9/10 of the
+    // block's unknowns were in the last block: not into set-up 2, whose block (9 grid rows) has
+    // one row new, but into set-up 3 (10 rows, 9 of them carried).
+    const std::vector<bool> expected_carried{false, false, true, false};
     for (std::size_t k = 0; k < matrices.size(); ++k) {
         const Matrix& A = matrices[k];
         preconditioner.compute(A);
@@ -181,10 +185,13 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy preconditions a changed m
         double tolerance = 1e-8;
         Eigen::internal::bicgstab(A, b, x, preconditioner, iterations, tolerance);
         const double residual = (b - A * x).norm() / b.norm();
-        std::printf("set-up %zu (hierarchy_reuse 3): hierarchy kept %d (expected %d), %ld iterations (tol 10), residual %.2e (tol 1e-7)\n",
+        std::printf("set-up %zu (hierarchy_reuse 3): hierarchy kept %d (expected %d), order carried %d (expected %d), %ld iterations "
+                    "(tol 10), residual %.2e (tol 1e-7)\n",
                     k + 1, static_cast<int>(preconditioner.hierarchy_kept()), static_cast<int>(expected_kept[k]),
-                    static_cast<long>(iterations), residual);
+                    static_cast<int>(preconditioner.order_carried()), static_cast<int>(expected_carried[k]), static_cast<long>(iterations),
+                    residual);
         CHECK(preconditioner.hierarchy_kept() == expected_kept[k]);
+        CHECK(preconditioner.order_carried() == expected_carried[k]);
         CHECK(iterations <= 10);
         CHECK(residual <= 1e-7);
     }
@@ -232,6 +239,7 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy follows renumbered unknow
                 "(relative to its largest entry; tol 1e-10)\n",
                 n, static_cast<int>(kept.hierarchy_kept()), difference);
     CHECK(kept.hierarchy_kept());
+    CHECK(kept.order_carried());
     CHECK(difference < 1e-10);
     // Fewer than 9/10 of the unknowns continuing old ones (every 5th new): a new hierarchy. The
     // first compute builds one (its reuse count is spent), so that only the share decides the second.
@@ -241,6 +249,7 @@ TEST_CASE("SurfaceBlockAMG: a kept multigrid hierarchy follows renumbered unknow
     REQUIRE_FALSE(kept.hierarchy_kept());
     kept.compute(shuffled, mostly_new);
     CHECK_FALSE(kept.hierarchy_kept());
+    CHECK_FALSE(kept.order_carried());
 }
 
 // At or below the multigrid's coarse size (400 unknowns) the preconditioner is the system's own
@@ -398,8 +407,9 @@ TEST_CASE("PatternReusingLU::lu_type: a matrix that fills beyond fill_estimate f
 }
 
 // The pattern-reusing LU (a still tank's PPE keeps its pattern from step to step): new values
-// on the same pattern factorise without a new analysis and solve exactly as a fresh SparseLU
-// does (bit for bit: the analysis depends on the pattern alone); a new pattern is analysed anew.
+// on the same pattern factorise without a new analysis and solve exactly as a fresh
+// PatternReusingLU does (bit for bit: the analysis depends on the pattern alone), and as Eigen's
+// SparseLU does to round-off; a new pattern is analysed anew.
 TEST_CASE("PatternReusingLU: a matrix with the previous pattern solves as a fresh sparse LU does", "[pressure][amg]") {
     using Sparse = Eigen::SparseMatrix<double>;
     shoal::PatternReusingLU<double> reusing;
@@ -410,14 +420,18 @@ TEST_CASE("PatternReusingLU: a matrix with the previous pattern solves as a fres
         A.coeffs() *= 1.0 + 0.1 * k;
         A.coeffRef(0, 0) += 0.5 + k;  // (an entry already in the pattern)
         REQUIRE(reusing.compute(A));
-        shoal::PatternReusingLU<double>::lu_type fresh;
-        shoal::PatternReusingLU<double>::configure(fresh);
-        fresh.compute(A);
-        REQUIRE(fresh.info() == Eigen::Success);
-        const Vector x = reusing.solve(b), y = fresh.solve(b);
-        std::printf("PatternReusingLU, band %d: |x - x_fresh| = %.1e (tol 0), residual %.1e (tol 1e-12)\n", band, (x - y).norm(),
-                    (b - A * x).norm() / b.norm());
+        shoal::PatternReusingLU<double> fresh;
+        REQUIRE(fresh.compute(A));
+        shoal::PatternReusingLU<double>::lu_type eigen;
+        shoal::PatternReusingLU<double>::configure(eigen);
+        eigen.compute(A);
+        REQUIRE(eigen.info() == Eigen::Success);
+        const Vector x = reusing.solve(b), y = fresh.solve(b), z = eigen.solve(b);
+        std::printf("PatternReusingLU, band %d: |x - x_fresh| = %.1e (tol 0), |x - x_SparseLU| / |x| = %.1e (tol 1e-12), residual %.1e "
+                    "(tol 1e-12)\n",
+                    band, (x - y).norm(), (x - z).norm() / x.norm(), (b - A * x).norm() / b.norm());
         CHECK((x - y).norm() == 0.0);
+        CHECK((x - z).norm() / x.norm() < 1e-12);
         CHECK((b - A * x).norm() / b.norm() < 1e-12);
         CHECK(reusing.analyses() == (k < 2 ? 1u : 2u));  // the second matrix reused the first's analysis
     }

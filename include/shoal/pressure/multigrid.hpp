@@ -45,6 +45,7 @@
 
 #include "shoal/core/parallel.hpp"
 #include "shoal/pressure/csr.hpp"
+#include "shoal/pressure/symmetric_pattern_lu.hpp"
 
 namespace shoal {
 
@@ -542,23 +543,31 @@ struct SymmetricAMDOrdering {
     }
 };
 
-/// \brief Eigen's SparseLU that skips the symbolic analysis (column ordering, elimination tree)
-/// when a matrix has the sparsity pattern of the previous one, as the PPE of a still tank has
-/// from step to step: the numerical factorisation is then the same as a full `compute`.
+/// \brief The sparse LU of the PPE's free-surface block (and of a whole small or splashing
+/// system): `SymmetricPatternLU` where its diagonal pivots pass the pivoting threshold, else
+/// Eigen's SparseLU in the same elimination order; the ordering and the symbolic analysis are
+/// kept while the matrix keeps its pattern, as the PPE of a still tank does from step to step.
 ///
-/// Ordering and pivoting: `SymmetricAMDOrdering`, with SparseLU's symmetric mode (the
-/// diagonal is the preferred pivot while it is at least `pivot_threshold` times the largest
-/// entry of its column, otherwise partial pivoting; Eigen's default, 1, is plain partial
-/// pivoting). The PPE rows are diagonally dominant except near the free surface, where the
-/// diagonal is down to 0.07 of the row's off-diagonal sum: the threshold keeps the ordering's
-/// pivots there and falls back to pivoting only where a diagonal is really small.
+/// Ordering and pivoting: approximate minimum degree on A + A^T (`SymmetricAMDOrdering`), or
+/// an order the caller gives; SparseLU in its symmetric mode (the diagonal is the preferred
+/// pivot while it is at least `pivot_threshold` times the largest entry of its column, otherwise
+/// partial pivoting; Eigen's default, 1, is plain partial pivoting). The PPE rows are diagonally
+/// dominant except near the free surface, where the diagonal is down to 0.07 of the row's
+/// off-diagonal sum: the threshold keeps the ordering's pivots there and falls back to pivoting
+/// only where a diagonal is really small. Where SparseLU would keep every diagonal pivot,
+/// `SymmetricPatternLU` computes the same factors 3x faster (one thread, the dam break's
+/// collapse, a block of 2,084 unknowns: 0.9 ms against 2.6 ms; its analysis, given the order,
+/// 0.45 ms against 2.3 ms), so it goes first; a factorisation it refuses (a splash: blocks from
+/// t = 0.95 s of the dam break at dx = 0.01 m) costs that attempt on top of SparseLU's
+/// (docs/benchmarks.md, session 29).
 template <class S>
 class PatternReusingLU {
 public:
     using matrix_type = Eigen::SparseMatrix<S>;
-    static constexpr double pivot_threshold = 0.1;
-    /// The fill that the factors' first allocation is sized for: nnz(L + U) <= fill_estimate x
-    /// nnz(A) (beyond it SparseLU grows its storage by 1.5x at a time).
+    using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+    static constexpr double pivot_threshold = SymmetricPatternLU<S>::pivot_threshold;
+    /// The fill that the SparseLU factors' first allocation is sized for: nnz(L + U) <=
+    /// fill_estimate x nnz(A) (beyond it SparseLU grows its storage by 1.5x at a time).
     static constexpr int fill_estimate = 4;
 
     /// Eigen's SparseLU with its first allocation for the factors sized by `fill_estimate`
@@ -571,50 +580,82 @@ public:
     class lu_type : public eigen_lu_type {
     public:
         lu_type() { this->m_perfv.fillfactor = fill_estimate; }
+        /// SparseLU's analyzePattern with the elimination order given instead of its ordering's
+        /// (order[k]: the column eliminated k-th), in the symmetric mode, which does not
+        /// postorder the elimination tree (Eigen 3.4's SparseLU::analyzePattern, step by step).
+        void analyze_in_order(const matrix_type& A, std::span<const int> order) {
+            eigen_assert(this->m_symmetricmode && A.isCompressed());
+            const auto n = static_cast<Eigen::Index>(order.size());
+            this->m_perm_c.resize(n);
+            for (Eigen::Index k = 0; k < n; ++k) this->m_perm_c.indices()[order[static_cast<std::size_t>(k)]] = static_cast<int>(k);
+            this->m_mat = A;
+            this->m_mat.uncompress();
+            for (Eigen::Index i = 0; i < n; ++i) {  // permute the column pointers only
+                this->m_mat.outerIndexPtr()[this->m_perm_c.indices()[i]] = A.outerIndexPtr()[i];
+                this->m_mat.innerNonZeroPtr()[this->m_perm_c.indices()[i]] = A.outerIndexPtr()[i + 1] - A.outerIndexPtr()[i];
+            }
+            typename eigen_lu_type::IndexVector first_row_element;
+            Eigen::internal::coletree(this->m_mat, this->m_etree, first_row_element);
+            this->m_analysisIsOk = true;
+        }
     };
 
-    PatternReusingLU() { configure(lu_); }
+    PatternReusingLU() { configure(pivoting_); }
     /// Sets `lu` up as this class factorises (a fresh solver to compare with, in tests).
     static void configure(eigen_lu_type& lu) {
         lu.isSymmetric(true);
         lu.setPivotThreshold(static_cast<S>(pivot_threshold));
     }
 
-    /// Factorises A; true when it succeeded and is usable (see `factorised`).
+    /// Factorises A (compressed) in the AMD order of A + A^T; true when it succeeded and is
+    /// usable (see `factorised`).
     bool compute(const matrix_type& A) {
-        const auto* outer = A.outerIndexPtr();
-        const auto* inner = A.innerIndexPtr();
-        const bool same = A.isCompressed() && std::equal(outer_.begin(), outer_.end(), outer, outer + A.outerSize() + 1) &&
-                          std::equal(inner_.begin(), inner_.end(), inner, inner + A.nonZeros());
-        if (!same) {
-            lu_.analyzePattern(A);
-            ++analyses_;
-            // The pattern to compare the next matrix with (none for an uncompressed matrix, whose
-            // index arrays have gaps).
-            outer_.clear();
-            inner_.clear();
-            if (A.isCompressed()) {
-                outer_.assign(outer, outer + A.outerSize() + 1);
-                inner_.assign(inner, inner + A.nonZeros());
-            }
-        }
-        lu_.factorize(A);
-        return factorised();
+        pivoted_ = !direct_.compute(A);
+        return !pivoted_ || pivot_in_order(A);
     }
-    template <class Rhs>
-    auto solve(const Rhs& b) const {
-        return lu_.solve(b);
+    /// The same in the order given (see `SymmetricPatternLU::compute(A, order)`).
+    bool compute(const matrix_type& A, std::span<const int> order) {
+        pivoted_ = !direct_.compute(A, order);
+        return !pivoted_ || pivot_in_order(A);
     }
+    vector_type solve(const vector_type& b) const { return pivoted_ ? vector_type(pivoting_.solve(b)) : direct_.solve(b); }
     /// SparseLU flags only exactly zero pivots; a near-singular matrix (a splash clump whose
     /// symmetric-gradient rows nearly cancel) overflows instead, so the determinant is checked too.
-    bool factorised() const { return lu_.info() == Eigen::Success && std::isfinite(lu_.logAbsDeterminant()); }
-    /// How many symbolic analyses the factorisations so far took.
-    std::size_t analyses() const { return analyses_; }
+    bool factorised() const {
+        return pivoted_ ? pivoting_.info() == Eigen::Success && std::isfinite(pivoting_.logAbsDeterminant()) : direct_.factorised();
+    }
+    /// The elimination order of the last factorisation.
+    std::span<const int> ordering() const { return direct_.ordering(); }
+    /// Whether the last factorisation needed SparseLU's pivoting.
+    bool pivoted() const { return pivoted_; }
+    /// How many symbolic analyses the factorisations so far took (both kinds).
+    std::size_t analyses() const { return direct_.analyses() + pivoting_analyses_; }
 
 private:
-    lu_type lu_;
-    std::size_t analyses_ = 0;
-    std::vector<typename matrix_type::StorageIndex> outer_, inner_;
+    // SparseLU in the order the direct attempt used (its analysis kept while the pattern and the
+    // order stay the same).
+    bool pivot_in_order(const matrix_type& A) {
+        const auto order = direct_.ordering();
+        const bool same = std::equal(order.begin(), order.end(), pivoting_order_.begin(), pivoting_order_.end()) &&
+                          std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1) &&
+                          std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+        if (!same) {
+            pivoting_.analyze_in_order(A, order);
+            ++pivoting_analyses_;
+            pivoting_order_.assign(order.begin(), order.end());
+            outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+            inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+        }
+        pivoting_.factorize(A);
+        return factorised();
+    }
+
+    SymmetricPatternLU<S> direct_;
+    lu_type pivoting_;
+    bool pivoted_ = false;
+    std::size_t pivoting_analyses_ = 0;
+    std::vector<int> pivoting_order_;
+    std::vector<typename matrix_type::StorageIndex> outer_, inner_;  // the pattern of pivoting_'s analysis
 };
 
 /// \brief AMG on the Z-matrix part, sparse LU on the block of non-Z rows (see the file comment).
@@ -701,6 +742,9 @@ public:
     std::size_t block_size() const { return block_.size(); }
     /// Whether the last `compute` kept an earlier multigrid hierarchy (see `hierarchy_reuse`).
     bool hierarchy_kept() const { return hierarchy_kept_; }
+    /// Whether the last `compute` factorised the block in the order carried from the set-up
+    /// before (see `carried_order`) rather than in a new one.
+    bool order_carried() const { return order_carried_; }
 
 private:
     // compute's work; previous: null for the numbered unknowns of compute(A).
@@ -729,6 +773,8 @@ private:
         direct_ = n <= amg_.coarse_size || std::all_of(member.begin(), member.end(), [](unsigned char m) { return m != 0; });
         if (direct_) {
             block_.clear();
+            rank_.clear();
+            order_carried_ = false;
             hierarchy_age_ = hierarchy_reuse;  // the hierarchy, if any, is out of date: rebuild it next time
             hierarchy_kept_ = false;
             info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
@@ -741,37 +787,37 @@ private:
                 position[static_cast<std::size_t>(i)] = static_cast<int>(block_.size());
                 block_.push_back(i);
             }
-        // The set-up in two rounds. (1) Side by side where there are two threads: the surrogate |
-        // the copy of A that solve uses and the block's matrix. (2) OpenMP tasks: one thread takes
-        // the block's LU and then the finest level's spectral estimate, the other the multigrid
-        // hierarchy, whose row loops (the prolongator, the Galerkin products, Gershgorin's bound)
-        // go in chunks that the first thread joins once its task is done. Each chunk writes its
-        // own rows: the result does not depend on the threads. Measured on the dam break (cubic
-        // spline, a/dx = 100, 2 threads; docs/benchmarks.md, session 27): (2) takes 11.7-11.8 ms,
-        // the LU and the estimate 7.1 ms of it; before, as two rounds of two sections (aggregation
-        // | estimate, then hierarchy | LU), 3.0 + 10.8 ms, one thread idle for 6.5 ms of the second.
-        // A kept hierarchy (hierarchy_reuse) leaves (2) the LU alone.
+        // The set-up as OpenMP tasks on up to two threads. One takes the block's matrix and LU.
+        // The other builds the surrogate, copies A for `solve` and keeps or rebuilds the
+        // multigrid hierarchy; a new hierarchy's finest spectral estimate is a task of its own,
+        // and its row loops (the prolongator, the Galerkin products, Gershgorin's bound) go in
+        // chunks that a thread done with its task joins. Each chunk writes its own rows: the
+        // result does not depend on the threads. Measured on the dam break (cubic spline,
+        // a/dx = 100, 2 threads; docs/benchmarks.md, session 29): ... The LU's elimination order
+        // is carried from the last set-up while the hierarchy is (see `carried_order`).
+        const std::vector<int> order = carried_order(A, position, previous);
         matrix_type M;
         Eigen::SparseMatrix<S> B;
-        side_by_side([&] { surrogate(A, in_block, M); },
-                     [&] {
-                         A_ = A;
-                         if (!block_.empty()) block_matrix(A, position, B);
-                     });
-        const bool keep = hierarchy_age_ < hierarchy_reuse &&
-                          (previous ? amg_.refresh_finest(std::move(M), *previous) : amg_.refresh_finest(std::move(M)));
-        const bool fresh = !keep && amg_.set_finest(std::move(M));
         S lambda = 1;
-        bool block_ok = true;
+        bool block_ok = true, keep = false, fresh = false;
         SHOAL_OMP(parallel num_threads(std::min(2, max_threads())))
         SHOAL_OMP(single)
         {
-            SHOAL_OMP(task shared(block_ok, B, lambda))
-            {
-                if (!block_.empty()) block_ok = lu_.compute(B);
-                if (fresh) lambda = amg_.finest_lambda();
+            if (!block_.empty()) {
+                SHOAL_OMP(task shared(A, B, block_ok, order, position))
+                {
+                    block_matrix(A, position, B);
+                    block_ok = order.empty() ? lu_.compute(B) : lu_.compute(B, order);
+                }
             }
+            surrogate(A, in_block, M);
+            A_ = A;
+            keep = hierarchy_age_ < hierarchy_reuse &&
+                   (previous ? amg_.refresh_finest(std::move(M), *previous) : amg_.refresh_finest(std::move(M)));
+            fresh = !keep && amg_.set_finest(std::move(M));
             if (fresh) {
+                SHOAL_OMP(task shared(lambda))
+                lambda = amg_.finest_lambda();
                 amg_.aggregate_finest();
                 amg_.finish();
             }
@@ -779,8 +825,56 @@ private:
         if (fresh) amg_.set_finest_lambda(lambda);
         hierarchy_age_ = keep ? hierarchy_age_ + 1 : 1;
         hierarchy_kept_ = keep;
+        order_carried_ = !order.empty();
+        rank_.assign(static_cast<std::size_t>(n), -1);
+        if (block_ok && !block_.empty()) {
+            const auto eliminated = lu_.ordering();
+            for (std::size_t k = 0; k < eliminated.size(); ++k) rank_[static_cast<std::size_t>(block_[static_cast<std::size_t>(eliminated[k])])] = static_cast<int>(k);
+        }
         info_ = amg_.info() == Eigen::Success && block_ok ? Eigen::Success : Eigen::NumericalIssue;
         return *this;
+    }
+
+    // The block's elimination order for this set-up, as positions in the block: the last
+    // set-up's order carried through the unknowns' map (previous; null: unknown k is unknown k),
+    // an unknown new to the block placed just before its first neighbour in the old order (after
+    // the rest when it has none), while the hierarchy is kept: within hierarchy_reuse set-ups of
+    // a new one, and when at least AggregationAMG::least_continued of the block's unknowns were in
+    // the last block. Otherwise empty: a new approximate-minimum-degree order. A set-up that
+    // builds a new hierarchy orders anew, so a run restarted there (ThreeStepISPH's
+    // restart_alignment) factorises as the uninterrupted run. Measured on the dam break (cubic
+    // spline, a/dx = 100): ...
+    std::vector<int> carried_order(const matrix_type& A, const std::vector<int>& position, const std::span<const int>* previous) const {
+        const auto size = block_.size();
+        const bool mapped = previous && static_cast<Eigen::Index>(previous->size()) == A.rows();
+        if (hierarchy_age_ >= hierarchy_reuse || rank_.empty() || size == 0 || (!mapped && (previous || static_cast<std::size_t>(A.rows()) != rank_.size())))
+            return {};
+        auto old_rank = [&](int unknown) {
+            const int old = mapped ? (*previous)[static_cast<std::size_t>(unknown)] : unknown;
+            return old >= 0 && static_cast<std::size_t>(old) < rank_.size() ? rank_[static_cast<std::size_t>(old)] : -1;
+        };
+        // Sort keys: 2 rank + 1 for an unknown of the old order, 2 rank for a new one placed just
+        // before the lowest-ranked old neighbour (rank: its place in the old order).
+        std::vector<long> key(size);
+        std::size_t carried = 0;
+        const long last = 2 * static_cast<long>(rank_.size()) + 2;
+        for (std::size_t k = 0; k < size; ++k) {
+            const int unknown = block_[k];
+            if (const int r = old_rank(unknown); r >= 0) {
+                key[k] = 2 * static_cast<long>(r) + 1;
+                ++carried;
+                continue;
+            }
+            key[k] = last;
+            for (typename matrix_type::InnerIterator it(A, unknown); it; ++it)
+                if (position[static_cast<std::size_t>(it.col())] >= 0)
+                    if (const int r = old_rank(static_cast<int>(it.col())); r >= 0) key[k] = std::min(key[k], 2 * static_cast<long>(r));
+        }
+        if (static_cast<double>(carried) < AggregationAMG<S>::least_continued * static_cast<double>(size)) return {};
+        std::vector<int> order(size);
+        for (std::size_t k = 0; k < size; ++k) order[k] = static_cast<int>(k);
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+        return order;
     }
 
     // The surrogate M of A: each block row's positive off-diagonals, and those smaller than
@@ -821,22 +915,6 @@ private:
         M.prune(S(0));
     }
 
-    // first() and second() on two threads where there are two, else one after the other.
-    template <class First, class Second>
-    static void side_by_side(First&& first, Second&& second) {
-        SHOAL_OMP(parallel sections num_threads(std::min(2, max_threads())))
-        {
-            SHOAL_OMP(section)
-            {
-                first();
-            }
-            SHOAL_OMP(section)
-            {
-                second();
-            }
-        }
-    }
-
     // The block's rows and columns of A (position: an unknown's place in the block, -1 outside).
     // Positions increase with the unknown's index, so a row of A visited in column order gives
     // the block's columns in order: the rows are written as they are read, then stored by column.
@@ -858,9 +936,11 @@ private:
     AggregationAMG<S> amg_;
     PatternReusingLU<S> lu_;
     std::vector<int> block_;
+    std::vector<int> rank_;  // each unknown's place in the block's elimination order (-1: not in the block)
     bool direct_ = false;
     int hierarchy_age_ = 0;  // set-ups served by the current hierarchy
     bool hierarchy_kept_ = false;
+    bool order_carried_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
