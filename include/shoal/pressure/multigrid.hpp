@@ -611,12 +611,18 @@ public:
     /// usable (see `factorised`).
     bool compute(const matrix_type& A) {
         pivoted_ = !direct_.compute(A);
-        return !pivoted_ || pivot_in_order(A);
+        return !pivoted_ || pivot_in_order(A, direct_.ordering());
     }
     /// The same in the order given (see `SymmetricPatternLU::compute(A, order)`).
     bool compute(const matrix_type& A, std::span<const int> order) {
         pivoted_ = !direct_.compute(A, order);
-        return !pivoted_ || pivot_in_order(A);
+        return !pivoted_ || pivot_in_order(A, direct_.ordering());
+    }
+    /// The same with SparseLU's pivoting at once, not trying without it first (for a matrix
+    /// like one that needed pivoting before).
+    bool compute_pivoting(const matrix_type& A, std::span<const int> order) {
+        pivoted_ = true;
+        return pivot_in_order(A, order);
     }
     vector_type solve(const vector_type& b) const { return pivoted_ ? vector_type(pivoting_.solve(b)) : direct_.solve(b); }
     /// SparseLU flags only exactly zero pivots; a near-singular matrix (a splash clump whose
@@ -625,7 +631,7 @@ public:
         return pivoted_ ? pivoting_.info() == Eigen::Success && std::isfinite(pivoting_.logAbsDeterminant()) : direct_.factorised();
     }
     /// The elimination order of the last factorisation.
-    std::span<const int> ordering() const { return direct_.ordering(); }
+    std::span<const int> ordering() const { return pivoted_ ? std::span<const int>(pivoting_order_) : direct_.ordering(); }
     /// Whether the last factorisation needed SparseLU's pivoting.
     bool pivoted() const { return pivoted_; }
     /// How many symbolic analyses the factorisations so far took (both kinds).
@@ -634,8 +640,7 @@ public:
 private:
     // SparseLU in the order the direct attempt used (its analysis kept while the pattern and the
     // order stay the same).
-    bool pivot_in_order(const matrix_type& A) {
-        const auto order = direct_.ordering();
+    bool pivot_in_order(const matrix_type& A, std::span<const int> order) {
         const bool same = std::equal(order.begin(), order.end(), pivoting_order_.begin(), pivoting_order_.end()) &&
                           std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1) &&
                           std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
@@ -796,6 +801,9 @@ private:
         // a/dx = 100, 2 threads; docs/benchmarks.md, session 29): ... The LU's elimination order
         // is carried from the last set-up while the hierarchy is (see `carried_order`).
         const std::vector<int> order = carried_order(A, position, previous);
+        // A block carried from one that needed pivoting goes to SparseLU's pivoting at once (in
+        // the dam break's splash 71 of 125 blocks do; a new order always tries without).
+        const bool pivoted_before = !order.empty() && lu_.pivoted();
         matrix_type M;
         Eigen::SparseMatrix<S> B;
         S lambda = 1;
@@ -804,10 +812,10 @@ private:
         SHOAL_OMP(single)
         {
             if (!block_.empty()) {
-                SHOAL_OMP(task shared(A, B, block_ok, order, position))
+                SHOAL_OMP(task shared(A, B, block_ok, order, position, pivoted_before))
                 {
                     block_matrix(A, position, B);
-                    block_ok = order.empty() ? lu_.compute(B) : lu_.compute(B, order);
+                    block_ok = order.empty() ? lu_.compute(B) : pivoted_before ? lu_.compute_pivoting(B, order) : lu_.compute(B, order);
                 }
             }
             surrogate(A, in_block, M);
