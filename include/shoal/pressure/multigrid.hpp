@@ -557,9 +557,10 @@ struct SymmetricAMDOrdering {
 /// only where a diagonal is really small. Where SparseLU would keep every diagonal pivot,
 /// `SymmetricPatternLU` computes the same factors 3x faster (one thread, the dam break's
 /// collapse, a block of 2,084 unknowns: 0.9 ms against 2.6 ms; its analysis, given the order,
-/// 0.45 ms against 2.3 ms), so it goes first; a factorisation it refuses (a splash: blocks from
-/// t = 0.95 s of the dam break at dx = 0.01 m) costs that attempt on top of SparseLU's
-/// (docs/benchmarks.md, session 29).
+/// 0.45 ms against 2.3 ms), so it goes first. A factorisation it refuses costs that attempt on
+/// top of SparseLU's: in the dam break's splash (t = 0.8-0.9 s at dx = 0.01 m) 71 of 125 blocks
+/// need pivoting, so `SurfaceBlockAMG` sends a block whose order it carried from a pivoted one
+/// to `compute_pivoting` at once (docs/benchmarks.md, session 29).
 template <class S>
 class PatternReusingLU {
 public:
@@ -797,9 +798,12 @@ private:
         // multigrid hierarchy; a new hierarchy's finest spectral estimate is a task of its own,
         // and its row loops (the prolongator, the Galerkin products, Gershgorin's bound) go in
         // chunks that a thread done with its task joins. Each chunk writes its own rows: the
-        // result does not depend on the threads. Measured on the dam break (cubic spline,
-        // a/dx = 100, 2 threads; docs/benchmarks.md, session 29): ... The LU's elimination order
-        // is carried from the last set-up while the hierarchy is (see `carried_order`).
+        // result does not depend on the threads. The LU's elimination order is carried from the
+        // last set-up while the hierarchy is kept (see `carried_order`). Measured on the PPE of
+        // step 5 of the dam break (cubic spline, a/dx = 100, 2 threads; docs/benchmarks.md,
+        // session 29), against session 28's set-up (the surrogate first, then SparseLU beside the
+        // hierarchy): 4.4-5.2 ms instead of 7.5-7.7 ms where the hierarchy is kept, 13.5 instead
+        // of 15.8 ms for a new one.
         const std::vector<int> order = carried_order(A, position, previous);
         // A block carried from one that needed pivoting goes to SparseLU's pivoting at once (in
         // the dam break's splash 71 of 125 blocks do; a new order always tries without).
@@ -851,7 +855,10 @@ private:
     // the last block. Otherwise empty: a new approximate-minimum-degree order. A set-up that
     // builds a new hierarchy orders anew, so a run restarted there (ThreeStepISPH's
     // restart_alignment) factorises as the uninterrupted run. Measured on the dam break (cubic
-    // spline, a/dx = 100): ...
+    // spline, a/dx = 100, docs/benchmarks.md, session 29): the analysis in a carried order takes
+    // 0.57 ms, against 2.4-2.5 ms for the AMD ordering before the analysis, and the factors are
+    // 1.3 % larger (nnz(L + U) / nnz(B) 1.687 against 1.665, the collapse's first 110 set-ups;
+    // in the splash, t = 0.8-0.9 s, 2.58 against 2.14).
     std::vector<int> carried_order(const matrix_type& A, const std::vector<int>& position, const std::span<const int>* previous) const {
         const auto size = block_.size();
         const bool mapped = previous && static_cast<Eigen::Index>(previous->size()) == A.rows();
