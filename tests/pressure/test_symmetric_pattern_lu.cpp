@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "shoal/pressure/multigrid.hpp"
@@ -123,11 +124,31 @@ TEST_CASE("SymmetricPatternLU: refuses a pivot that threshold pivoting would swa
         std::printf("pairs with diagonal %.2f: accepted without pivoting %d (expected %d), PatternReusingLU pivoted %d, residual %.1e "
                     "(tol 1e-12)\n",
                     d, static_cast<int>(accepted), static_cast<int>(d > 0.1), static_cast<int>(fallback.pivoted()), residual);
+        // Straight to the pivoting LU, in the order the first one used.
+        shoal::PatternReusingLU<double> pivoting;
+        REQUIRE(pivoting.compute_pivoting(A, fallback.ordering()));
+        const double residual_pivoting = (b - A * pivoting.solve(b)).norm() / b.norm();
+        std::printf("  compute_pivoting in that order: residual %.1e (tol 1e-12)\n", residual_pivoting);
         CHECK(accepted == (d > 0.1));
         CHECK(lu.factorised() == accepted);
         CHECK(fallback.pivoted() == !accepted);
         CHECK(residual < 1e-12);
+        CHECK(pivoting.pivoted());
+        CHECK(residual_pivoting < 1e-12);
     }
+}
+
+// An order that is not a permutation of the unknowns is refused, naming the parameter.
+TEST_CASE("SymmetricPatternLU: an order that is not a permutation is refused", "[pressure][amg]") {
+    const Sparse A = block_like(6, 2);
+    std::vector<int> order(static_cast<std::size_t>(A.rows()));
+    std::iota(order.begin(), order.end(), 0);
+    shoal::SymmetricPatternLU<double> lu;
+    std::vector<int> repeated = order;
+    repeated[3] = repeated[4];
+    CHECK_THROWS_WITH(lu.compute(A, repeated), Catch::Contains("'order (an entry)' = 4"));
+    CHECK_THROWS_WITH(lu.compute(A, std::span<const int>(order).first(order.size() - 1)), Catch::Contains("'order (its length)'"));
+    CHECK(lu.compute(A, order));
 }
 
 // A zero pivot is reported, not divided by.

@@ -608,8 +608,8 @@ public:
         lu.setPivotThreshold(static_cast<S>(pivot_threshold));
     }
 
-    /// Factorises A (compressed) in the AMD order of A + A^T; true when it succeeded and is
-    /// usable (see `factorised`).
+    /// Factorises A in the AMD order of A + A^T; true when it succeeded and is usable (see
+    /// `factorised`).
     bool compute(const matrix_type& A) {
         pivoted_ = !direct_.compute(A);
         return !pivoted_ || pivot_in_order(A, direct_.ordering());
@@ -642,6 +642,11 @@ private:
     // SparseLU in the order the direct attempt used (its analysis kept while the pattern and the
     // order stay the same).
     bool pivot_in_order(const matrix_type& A, std::span<const int> order) {
+        if (!A.isCompressed()) {  // the analysis reads the column starts of a compressed matrix
+            matrix_type compressed = A;
+            compressed.makeCompressed();
+            return pivot_in_order(compressed, order);
+        }
         const bool same = std::equal(order.begin(), order.end(), pivoting_order_.begin(), pivoting_order_.end()) &&
                           std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1) &&
                           std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());

@@ -34,7 +34,10 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "shoal/core/errors.hpp"
 
 namespace shoal {
 
@@ -58,16 +61,20 @@ public:
         return factorise(A);
     }
     /// The same in the order given: order[k] is the unknown eliminated k-th (a permutation of
-    /// 0 .. n-1, n = A's size).
+    /// 0 .. n-1, n = A's size; anything else throws shoal::invalid_argument).
     bool compute(const matrix_type& A, std::span<const int> order) {
-        if (!same_pattern(A) || !std::equal(order.begin(), order.end(), order_.begin(), order_.end())) analyse(A, order);
+        if (!same_pattern(A) || !std::equal(order.begin(), order.end(), order_.begin(), order_.end())) {
+            require_permutation(order, A.rows());
+            analyse(A, order);
+        }
         return factorise(A);
     }
     bool factorised() const { return factorised_; }
     /// The elimination order of the last factorisation (see `compute(A, order)`).
     std::span<const int> ordering() const { return order_; }
 
-    /// Solves A x = b with the last factorisation (which must have succeeded).
+    /// Solves A x = b with the last factorisation (which must have succeeded). Not reentrant:
+    /// it works in the instance's own storage.
     vector_type solve(const vector_type& b) const {
         const auto n = static_cast<std::size_t>(size_);
         work_.resize(static_cast<Eigen::Index>(n));
@@ -92,6 +99,16 @@ public:
     std::size_t analyses() const { return analyses_; }
 
 private:
+    static void require_permutation(std::span<const int> order, Eigen::Index n) {
+        if (static_cast<Eigen::Index>(order.size()) != n)
+            throw_invalid("order (its length)", order.size(), "the matrix's size, " + std::to_string(n));
+        std::vector<unsigned char> seen(order.size(), 0);
+        for (const int k : order) {
+            if (k < 0 || k >= n || seen[static_cast<std::size_t>(k)])
+                throw_invalid("order (an entry)", k, "each of 0 .. " + std::to_string(n - 1) + " once");
+            seen[static_cast<std::size_t>(k)] = 1;
+        }
+    }
     bool same_pattern(const matrix_type& A) const {
         if (A.rows() != size_ || !A.isCompressed() || static_cast<Eigen::Index>(inner_.size()) != A.nonZeros()) return false;
         return std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) && std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
