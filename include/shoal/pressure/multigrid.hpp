@@ -63,7 +63,7 @@ typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector&
 
 /// f(i) for i in [0, n), on all threads when `parallel`.
 template <class F>
-void for_rows(Eigen::Index n, bool parallel, F&& f) {
+void for_rows(Eigen::Index n, [[maybe_unused]] bool parallel, F&& f) {  // (unused without OpenMP)
     SHOAL_OMP(parallel for schedule(static) if (parallel))
     for (Eigen::Index i = 0; i < n; ++i) f(i);
 }
@@ -647,15 +647,11 @@ private:
             compressed.makeCompressed();
             return pivot_in_order(compressed, order);
         }
-        const bool same = std::equal(order.begin(), order.end(), pivoting_order_.begin(), pivoting_order_.end()) &&
-                          std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1) &&
-                          std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-        if (!same) {
+        if (!std::equal(order.begin(), order.end(), pivoting_order_.begin(), pivoting_order_.end()) || !pivoting_pattern_.matches(A)) {
             pivoting_.analyze_in_order(A, order);
             ++pivoting_analyses_;
             pivoting_order_.assign(order.begin(), order.end());
-            outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-            inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+            pivoting_pattern_.store(A);
         }
         pivoting_.factorize(A);
         return factorised();
@@ -666,7 +662,7 @@ private:
     bool pivoted_ = false;
     std::size_t pivoting_analyses_ = 0;
     std::vector<int> pivoting_order_;
-    std::vector<typename matrix_type::StorageIndex> outer_, inner_;  // the pattern of pivoting_'s analysis
+    detail::StoredPattern pivoting_pattern_;  // the pattern of pivoting_'s analysis
 };
 
 /// \brief AMG on the Z-matrix part, sparse LU on the block of non-Z rows (see the file comment).

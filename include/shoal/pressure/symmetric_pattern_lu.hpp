@@ -41,6 +41,30 @@
 
 namespace shoal {
 
+namespace detail {
+/// The sparsity pattern of the last compressed matrix stored, to recognise a matrix with the
+/// same one (an uncompressed matrix, whose index arrays have gaps, is stored as no pattern).
+class StoredPattern {
+public:
+    template <class Matrix>
+    bool matches(const Matrix& A) const {
+        return A.isCompressed() && std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1) &&
+               std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    }
+    template <class Matrix>
+    void store(const Matrix& A) {
+        outer_.clear();
+        inner_.clear();
+        if (!A.isCompressed()) return;
+        outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+        inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    }
+
+private:
+    std::vector<int> outer_, inner_;
+};
+}  // namespace detail
+
 template <class S>
 class SymmetricPatternLU {
 public:
@@ -109,10 +133,7 @@ private:
             seen[static_cast<std::size_t>(k)] = 1;
         }
     }
-    bool same_pattern(const matrix_type& A) const {
-        if (A.rows() != size_ || !A.isCompressed() || static_cast<Eigen::Index>(inner_.size()) != A.nonZeros()) return false;
-        return std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) && std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
-    }
+    bool same_pattern(const matrix_type& A) const { return pattern_.matches(A); }
 
     // The elimination tree of the permuted pattern and every row's pattern of L, each listed so
     // that a node comes after the nodes below it in the tree (the order the factorisation and
@@ -121,12 +142,7 @@ private:
         ++analyses_;
         size_ = A.rows();
         const auto n = static_cast<std::size_t>(size_);
-        outer_.clear();
-        inner_.clear();
-        if (A.isCompressed()) {  // an uncompressed A is analysed every time
-            outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-            inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-        }
+        pattern_.store(A);  // (an uncompressed A is analysed every time)
         order_.assign(order.begin(), order.end());
         position_.assign(n, 0);
         for (std::size_t k = 0; k < n; ++k) position_[static_cast<std::size_t>(order_[k])] = static_cast<int>(k);
@@ -241,7 +257,7 @@ private:
     }
 
     Eigen::Index size_ = -1;
-    std::vector<int> outer_, inner_;            // the analysed pattern
+    detail::StoredPattern pattern_;             // the analysed pattern
     std::vector<int> order_, position_;         // new -> old, old -> new
     std::vector<int> row_start_, row_pattern_;  // row k of L: row_pattern_[row_start_[k] .. row_start_[k + 1])
     std::vector<std::size_t> factor_start_, fill_;  // column m of L, row m of U: [factor_start_[m], factor_start_[m + 1])
