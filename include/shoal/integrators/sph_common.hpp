@@ -156,6 +156,23 @@ public:
         });
     }
 
+    /// \brief The same without r, `f(j, rij, gradW_ij)`, for sweeps that do not use it. A square
+    /// root per pair less: with math errno on (the default), the compiler keeps the square root
+    /// that for_each_neighbour passes even where the visitor ignores it.
+    template <class F>
+    void for_each_neighbour_gradient(std::size_t i, F&& f) const {
+        if (pairs_kept_) {
+            const vec_type xi = kept_x_[i];
+            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
+                const std::size_t j = pair_j_[k];
+                const vec_type rij = kept_rij(xi, j);
+                f(j, rij, vec_type(pair_factor_[k] * rij));
+            }
+            return;
+        }
+        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) { f(j, rij, kernel_.gradW(rij, std::sqrt(r2), h_)); });
+    }
+
     /// \brief Visits neighbours j of i as the search does, `f(j, rij, r2)` (no kernel gradient).
     template <class F>
     void for_each_neighbour_r2(std::size_t i, F&& f) const {
@@ -208,7 +225,7 @@ public:
     /// (Dim in a full support) at particle i.
     [[nodiscard]] Scalar position_divergence_at(std::span<const Scalar> mass, std::span<const Scalar> rho, std::size_t i) const {
         Scalar sum = 0;
-        for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar, const vec_type& g) { sum -= mass[j] / rho[j] * rij.dot(g); });
+        for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type& rij, const vec_type& g) { sum -= mass[j] / rho[j] * rij.dot(g); });
         return sum;
     }
     /// \brief The same at every particle.

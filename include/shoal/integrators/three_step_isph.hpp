@@ -248,7 +248,7 @@ public:
         // side was tried and not kept: docs/two_phase.md).
         hood_.update(x);
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/0);
-        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
+        set_force_density(rho);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
         if constexpr (!Viscous::implicit) viscous_step(p, S_dt);
@@ -271,7 +271,7 @@ public:
             for (std::size_t i = 0; i < n; ++i)
                 if (is_fluid_[i]) rho[i] += wall_part_[i] - wall_part_now_[i];
         }
-        for (std::size_t i = 0; i < n; ++i) rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
+        set_force_density(rho);
         flag_free_surface(p);
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         const auto pressure_start = std::chrono::steady_clock::now();
@@ -331,13 +331,13 @@ private:
     // m_j/rho_j^2 would not; the volume forms m_j (P_i + P_j)/(rho_i rho_j), m_j/rho_j, which WCSPH
     // uses, let a still ISPH tank drift at 3e-2 sqrt(gH) even at one density).
     // Weight of P_of in pair (i, j): of = j for grad_weight, of = i for grad_self_weight.
+    // (Both with the inverses that set_force_density keeps: a division per pair was the long pole
+    // of these sweeps and of the consistent rows' two-ring sums.)
     [[nodiscard]] Scalar pressure_weight(std::span<const Scalar> m, std::size_t i, std::size_t j, std::size_t of) const {
-        if constexpr (multiphase) {
-            const Scalar sigma = rho_force_[of] / rho0_[of];
-            return m[j] / (rho0_[j] * rho0_[i] * sigma * sigma);
-        } else {
-            return m[j] / (rho_force_[of] * rho_force_[of]);
-        }
+        if constexpr (multiphase)
+            return m[j] / (rho0_[j] * rho0_[i]) * inverse_density_squared_[of];
+        else
+            return m[j] * inverse_density_squared_[of];
     }
     // out_i = G_i P = sum_j (grad_self_weight P_i + grad_weight P_j) grad W_ij for fluid i (the paper's
     // eq. 7 without dt), densities rho_force_, at the neighbour lists' current positions.
@@ -346,7 +346,7 @@ private:
         Neighbourhood_t::parallel_for(P.size(), [&](std::size_t i) {
             vec_type grad = vec_type::Zero();
             if (is_fluid_[i])
-                hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type&, const vec_type& g) {
                     grad += (grad_self_weight(m, i, j) * P[i] + grad_weight(m, i, j) * P[j]) * g;
                 });
             out[i] = grad;
@@ -360,15 +360,27 @@ private:
     }
     [[nodiscard]] Scalar div_weight(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase)
-            return m[j] / rho0_[j] * rho0_[i] / rho_force_[i];
+            return m[j] / rho0_[j] * inverse_density_[i];
         else
-            return m[j] / rho_force_[i];
+            return m[j] * inverse_density_[i];
+    }
+    // rho_force_: rho for fluid, rho0 for walls; and the inverse of the density measure of the
+    // pair weights above and its square (one phase rho, several sigma = rho / rho0).
+    void set_force_density(std::span<const Scalar> rho) {
+        for (std::size_t i = 0; i < rho.size(); ++i) {
+            rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
+            const Scalar inverse = multiphase ? rho0_[i] / rho_force_[i] : Scalar(1) / rho_force_[i];
+            inverse_density_[i] = inverse;
+            inverse_density_squared_[i] = inverse * inverse;
+        }
     }
 
     void resize_scratch(std::size_t n) {
         if (is_fluid_.size() == n && rho_force_.size() == n) return;
         is_fluid_.assign(n, 0);
         rho_force_.assign(n, Scalar(0));
+        inverse_density_.assign(n, Scalar(0));
+        inverse_density_squared_.assign(n, Scalar(0));
         rho0_.assign(n, Scalar(0));
         accel_.assign(n, vec_type::Zero());
         viscous_velocity_.assign(n, vec_type::Zero());
@@ -526,7 +538,7 @@ private:
                 if (!is_fluid_[i]) return;
                 Scalar div = 0;
                 const bool consistent = consistent_rows_[i] != 0;
-                hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type&, const vec_type& g) {
                     const vec_type vj = is_fluid_[j] || consistent ? v[j] : vec_type(v_then[j] + gravity_dt);
                     div -= div_weight(m, i, j) * (v[i] - vj).dot(g);
                 });
@@ -548,7 +560,7 @@ private:
             Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
                 vec_type c = vec_type::Zero(), d = vec_type::Zero();
                 if (is_fluid_[i])
-                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) {
+                    hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type&, const vec_type& g) {
                         c += grad_self_weight(m, i, j) * g;
                         d += div_weight(m, i, j) * g;
                     });
@@ -568,8 +580,8 @@ private:
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i] || !(walls_.weight_sum[i] > Scalar(0))) return;
             Scalar diag = 0;
-            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                diag += morris_weight(m, i, j, rij, r, g, eta_sq);
+            hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type& rij, const vec_type& g) {
+                diag += morris_weight(m, i, j, rij, g, eta_sq);
             });
             wall_row_scale_[i] = diag > Scalar(0) && std::isfinite(diag) ? diag : Scalar(1);
         });
@@ -628,8 +640,8 @@ private:
                 }
                 if (is_fluid_[i]) {
                     Scalar diag = 0;
-                    hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                        const Scalar a = morris_weight(m, i, j, rij, r, g, eta_sq);
+                    hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type& rij, const vec_type& g) {
+                        const Scalar a = morris_weight(m, i, j, rij, g, eta_sq);
                         diag += a;
                         if (unknown_of_[j] >= 0) emit(static_cast<std::size_t>(unknown_of_[j]), -a);
                     });
@@ -745,20 +757,27 @@ private:
     // V0_j stays): with the walls' phase-0 density, sand (2000) on a floor saw a pair density of
     // 1500 and its bottom rows came out up to 1.8 % of the bottom pressure too high.
     [[nodiscard]] Scalar morris_coefficient(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
+        const auto [numerator, denominator] = morris_fraction(m, i, j);
+        return numerator / denominator;
+    }
+    // The same as a numerator and a denominator, so that a pair weight takes one division.
+    [[nodiscard]] std::pair<Scalar, Scalar> morris_fraction(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase) {
             const Scalar ss = rho_force_[i] / rho0_[i] + rho_force_[j] / rho0_[j];
             const Scalar rho0_pair = is_fluid_[j] ? rho0_[j] : rho0_[i];
-            return -Scalar(16) * m[j] / (rho0_[j] * ss * ss * (rho0_[i] + rho0_pair));
+            return {-Scalar(16) * m[j], rho0_[j] * ss * ss * (rho0_[i] + rho0_pair)};
         } else {
             const Scalar rs = rho_force_[i] + rho_force_[j];
-            return -Scalar(8) * m[j] / (rs * rs);
+            return {-Scalar(8) * m[j], rs * rs};
         }
     }
 
     // Pair (i, j)'s term of a Morris row, > 0: the diagonal's share, and minus the entry of column j.
-    [[nodiscard]] Scalar morris_weight(std::span<const Scalar> m, std::size_t i, std::size_t j, const vec_type& rij, Scalar r,
-                                       const vec_type& g, Scalar eta_sq) const {
-        return morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
+    // One division and no square root (r_ij^2 from r_ij): they were the row loop's long pole.
+    [[nodiscard]] Scalar morris_weight(std::span<const Scalar> m, std::size_t i, std::size_t j, const vec_type& rij, const vec_type& g,
+                                       Scalar eta_sq) const {
+        const auto [numerator, denominator] = morris_fraction(m, i, j);
+        return numerator * rij.dot(g) / (denominator * (rij.squaredNorm() + eta_sq));
     }
 
     // Row of -div(G) at fluid particle i (ConsistentLaplacian), G_j = 0 on walls; entries on
@@ -792,7 +811,7 @@ private:
         // the neighbourhood kept at r* (Options::keep_neighbour_pairs): a two-ring row then
         // evaluates no kernel.
         auto for_each_in_gradient_row = [&](std::size_t of, auto&& f) {
-            hood_.for_each_neighbour(of, [&](std::size_t j, const vec_type&, Scalar, const vec_type& g) { f(j, g); });
+            hood_.for_each_neighbour_gradient(of, [&](std::size_t j, const vec_type&, const vec_type& g) { f(j, g); });
         };
         // d_i . G_i
         add(i, d_i.dot(grad_self_[i]));
@@ -840,6 +859,7 @@ private:
     bool initialised_ = false;
     std::vector<unsigned char> is_fluid_;
     std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_, wall_row_scale_;
+    std::vector<Scalar> inverse_density_, inverse_density_squared_;  // see set_force_density
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;

@@ -53,12 +53,26 @@ namespace detail {
 /// Products with more non-zeros than this run in parallel (Eigen's own threshold for its products).
 inline constexpr Eigen::Index parallel_nonzeros = 20000;
 
-/// Row i of M times v, summed in column order from zero, as Eigen's sparse-dense product does.
+/// Row i of M times v (M row-major), in four partial sums: entries k = 4q + s go to sum s, and
+/// the sums are added as (s0 + s1) + (s2 + s3). One running sum waited on each addition in
+/// turn; four keep four in flight. The result depends on the row alone, not on the thread
+/// count, and differs from Eigen's product (one sum in column order) by round-off.
 template <class Matrix, class Vector>
-typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector& v) {
-    typename Vector::Scalar sum = 0;
-    for (typename Matrix::InnerIterator it(M, i); it; ++it) sum += it.value() * v[it.col()];
-    return sum;
+[[gnu::always_inline]] inline typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector& v) {
+    using S = typename Vector::Scalar;
+    const auto* column = M.innerIndexPtr();
+    const auto* value = M.valuePtr();
+    Eigen::Index k = M.outerIndexPtr()[i];
+    const Eigen::Index end = M.isCompressed() ? M.outerIndexPtr()[i + 1] : k + M.innerNonZeroPtr()[i];
+    S s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (; k + 4 <= end; k += 4) {
+        s0 += value[k] * v[column[k]];
+        s1 += value[k + 1] * v[column[k + 1]];
+        s2 += value[k + 2] * v[column[k + 2]];
+        s3 += value[k + 3] * v[column[k + 3]];
+    }
+    for (; k < end; ++k) s0 += value[k] * v[column[k]];
+    return (s0 + s1) + (s2 + s3);
 }
 
 /// f(i) for i in [0, n), on all threads when `parallel`.
@@ -301,13 +315,20 @@ private:
         S omega = 0;
     };
 
-    // Power iteration on D^-1 A (a deterministic start vector), 12 steps.
+    // Power iteration on D^-1 A (a deterministic start vector), 12 steps. Each product goes in
+    // chunks of rows (`for_chunks`), so that in `BasicSurfaceBlockAMG`'s set-up, where this is a
+    // task beside the hierarchy's, a thread free of its own task shares it. (As a task it ran
+    // Eigen's product on one thread: 4.3 ms of a new 12.9 ms set-up, and the other thread
+    // idled for the last 6 ms; docs/benchmarks.md, session 30.)
     static S lambda_max(const matrix_type& A, const vector_type& inv_diag) {
-        vector_type v(A.rows());
+        const Eigen::Index rows = A.rows();
+        vector_type v(rows), w(rows);
         for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = S(1) + S(0.1) * std::sin(static_cast<S>(k));
         S lambda = 1;
         for (int it = 0; it < 12; ++it) {
-            vector_type w = inv_diag.cwiseProduct(A * v);
+            detail::for_chunks(rows, detail::rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
+                for (Eigen::Index i = begin; i < end; ++i) w[i] = inv_diag[i] * detail::row_times(A, i, v);
+            });
             const S norm_w = w.norm(), norm_v = v.norm();
             if (!(norm_w > S(0))) break;
             lambda = norm_w / norm_v;
@@ -760,14 +781,14 @@ private:
         // The block: the non-Z rows (a positive off-diagonal) and, WithNeighbours, every unknown
         // their rows reach.
         std::vector<unsigned char> in_block(static_cast<std::size_t>(n), 0);
-        for (int i = 0; i < n; ++i) {
+        detail::for_rows(n, A.nonZeros() > detail::parallel_nonzeros, [&](Eigen::Index i) {
             bool diagonal = false, positive = false;
             for (typename matrix_type::InnerIterator it(A, i); it; ++it) {
                 diagonal = diagonal || it.col() == i;
                 positive = positive || (it.col() != i && it.value() > S(0));
             }
             in_block[static_cast<std::size_t>(i)] = diagonal && positive;
-        }
+        });
         std::vector<unsigned char> member = in_block;
         if constexpr (WithNeighbours)
             for (int i = 0; i < n; ++i)
