@@ -104,7 +104,7 @@ struct WallCollision {
             vec_type offset = vec_type::Zero(), wall_velocity = vec_type::Zero();
             hood.for_each_neighbour_r2(i, [&](std::size_t w, const vec_type& r_iw, Scalar r2) {
                 if (is_fluid[w]) return;
-                const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+                const Scalar W = hood.W(std::sqrt(r2));
                 weight += W;
                 offset += W * r_iw;
                 wall_velocity += W * v[w];

@@ -10,6 +10,8 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "shoal/boundary/moving_boundary.hpp"
@@ -73,9 +75,27 @@ class Neighbourhood {
 public:
     using vec_type = Vec<Scalar, Dim>;
 
-    Neighbourhood(Scalar h, Domain<Dim, Scalar> domain) : h_(h), search_(domain), periodic_(domain.any_periodic()) {}
+    Neighbourhood(Scalar h, Domain<Dim, Scalar> domain) : h_(h), search_(domain), periodic_(domain.any_periodic()) {
+        if constexpr (fixed_length) at_h_ = kernel_.at_length(h);
+    }
 
     [[nodiscard]] Scalar h() const { return h_; }
+    /// \brief W(r, h), gradW's factor (dW/dr) / r (0 at r = 0) and gradW(r_ij, r, h) at this h,
+    /// from the kernel's fixed-length form where it has one (RadialKernel::at_length: the same
+    /// values without a division by h per call), for pair loops.
+    [[nodiscard]] Scalar W(Scalar r) const {
+        if constexpr (fixed_length)
+            return at_h_.W(r);
+        else
+            return kernel_.W(r, h_);
+    }
+    [[nodiscard]] Scalar gradient_factor(Scalar r) const {
+        if constexpr (fixed_length)
+            return at_h_.gradient_factor(r);
+        else
+            return r > Scalar(0) ? kernel_.dWdr(r, h_) / r : Scalar(0);
+    }
+    [[nodiscard]] vec_type gradW(const vec_type& rij, Scalar r) const { return vec_type(gradient_factor(r) * rij); }
     [[nodiscard]] const KernelT& kernel() const { return kernel_; }
     [[nodiscard]] const NeighboursT& search() const { return search_; }
     [[nodiscard]] const Domain<Dim, Scalar>& domain() const { return search_.domain(); }
@@ -152,7 +172,7 @@ public:
         }
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
             const Scalar r = std::sqrt(r2);
-            f(j, rij, r, kernel_.gradW(rij, r, h_));
+            f(j, rij, r, gradW(rij, r));
         });
     }
 
@@ -170,7 +190,7 @@ public:
             }
             return;
         }
-        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) { f(j, rij, kernel_.gradW(rij, std::sqrt(r2), h_)); });
+        search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) { f(j, rij, gradW(rij, std::sqrt(r2))); });
     }
 
     /// \brief Visits neighbours j of i as the search does, `f(j, rij, r2)` (no kernel gradient).
@@ -205,7 +225,7 @@ public:
         const Scalar w0 = kernel_.W(Scalar(0), h_);
         parallel_for(rho.size(), [&](std::size_t i) {
             Scalar sum = mass[i] * w0;
-            for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar r2) { sum += mass[j] * kernel_.W(std::sqrt(r2), h_); });
+            for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar r2) { sum += mass[j] * W(std::sqrt(r2)); });
             rho[i] = sum;
         });
     }
@@ -216,7 +236,7 @@ public:
         const Scalar w0 = kernel_.W(Scalar(0), h_);
         parallel_for(rho.size(), [&](std::size_t i) {
             Scalar sum = w0;
-            for_each_neighbour_r2(i, [&](std::size_t, const vec_type&, Scalar r2) { sum += kernel_.W(std::sqrt(r2), h_); });
+            for_each_neighbour_r2(i, [&](std::size_t, const vec_type&, Scalar r2) { sum += W(std::sqrt(r2)); });
             rho[i] = mass[i] * sum;
         });
     }
@@ -285,7 +305,7 @@ private:
             if (k < end) {
                 const Scalar r = std::sqrt(r2);
                 pair_j_[k] = static_cast<std::uint32_t>(j);
-                pair_factor_[k] = r > Scalar(0) ? kernel_.dWdr(r, h_) / r : Scalar(0);  // RadialKernel::gradW's factor
+                pair_factor_[k] = gradient_factor(r);
             }
             ++k;
         });
@@ -296,9 +316,12 @@ private:
         pair_factor_.resize(size);
     }
 
+    static constexpr bool fixed_length = requires(const KernelT& k, Scalar h) { k.at_length(h); };
     static constexpr std::size_t pair_slack = 4;  // room for neighbours a particle gains in one update
     Scalar h_;
     KernelT kernel_{};
+    struct NoFixedLength {};
+    [[no_unique_address]] std::conditional_t<fixed_length, decltype(std::declval<const KernelT&>().at_length(Scalar(1))), NoFixedLength> at_h_{};
     NeighboursT search_;
     bool periodic_;  // the domain has a periodic axis (kept_rij then takes the minimum image)
     bool built_ = false;
@@ -392,7 +415,7 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero(), hsum = Vec<Scalar, Dim>::Zero();
         hood.for_each_neighbour_r2(w, [&](std::size_t f, const Vec<Scalar, Dim>& rwf, Scalar r2) {
             if (kind[f] != ParticleKind::fluid) return;
-            const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+            const Scalar W = hood.W(std::sqrt(r2));
             wsum += W;
             vsum += W * v[f];
             psum += W * pressure[f];
@@ -422,7 +445,7 @@ void wall_ghost_velocities(const Hood& hood, std::span<const unsigned char> is_f
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero();
         hood.for_each_neighbour_r2(w, [&](std::size_t f, const Vec<Scalar, Dim>&, Scalar r2) {
             if (!is_fluid[f]) return;
-            const Scalar W = hood.kernel().W(std::sqrt(r2), hood.h());
+            const Scalar W = hood.W(std::sqrt(r2));
             wsum += W;
             vsum += W * v[f];
         });

@@ -432,7 +432,7 @@ private:
             if (!is_fluid_[i]) return;
             Scalar sum = 0;
             hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar r2) {
-                if (!is_fluid_[j]) sum += (multiphase ? m[i] : m[j]) * hood_.kernel().W(std::sqrt(r2), hood_.h());
+                if (!is_fluid_[j]) sum += (multiphase ? m[i] : m[j]) * hood_.W(std::sqrt(r2));
             });
             out[i] = sum;
         });
@@ -552,8 +552,6 @@ private:
         // ConsistentLaplacian: no release; the projection itself keeps fluid out of the walls,
         // and a released wall (mass without pressure) pushes corner particles off the side walls.
         for (std::size_t i = 0; i < n; ++i) wall_released_[i] = 0;
-        const auto kernel = hood_.kernel();
-        const Scalar h = hood_.h();
         if constexpr (Laplacian::consistent) {
             // G_i = P_i c_i + sum_k grad_weight(i,k) P_k grad W_ik with c_i = sum_k grad_self_weight(i,k) grad W_ik,
             // and div_i(u) = d_i . u_i - sum_j div_weight(i,j) grad W_ij . u_j with d_i = sum_j div_weight(i,j) grad W_ij.
@@ -652,7 +650,7 @@ private:
                     const Scalar inv = scale / walls_.weight_sum[i];
                     hood_.for_each_neighbour_r2(i, [&](std::size_t f, const vec_type&, Scalar r2) {
                         if (is_fluid_[f] && unknown_of_[f] >= 0)
-                            emit(static_cast<std::size_t>(unknown_of_[f]), -kernel.W(std::sqrt(r2), h) * inv);
+                            emit(static_cast<std::size_t>(unknown_of_[f]), -hood_.W(std::sqrt(r2)) * inv);
                     });
                 }
             };
@@ -842,7 +840,7 @@ private:
             if (!is_fluid_[i]) return;
             vec_type grad_c = vec_type::Zero();
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r, const vec_type& g) {
-                const Scalar ratio = hood_.kernel().W(r, h) / w_dx;
+                const Scalar ratio = hood_.W(r) / w_dx;
                 grad_c += m[j] / rho_force_[j] * (Scalar(1) + R * ratio * ratio * ratio * ratio) * g;
             });
             accel_[i] = options_.shifting.shift(grad_c, h, v[i].norm(), dt, dx, surface[i] != 0);

@@ -53,6 +53,20 @@ struct RadialKernel {
         return factor * rij;
     }
 
+    /// \brief W and gradW's factor (dW/dr) / r at one smoothing length, the powers of 1/h worked
+    /// out once: the same values as W(r, h) and gradW's factor, bit for bit, for loops over
+    /// pairs, where each call of W or dWdr divides by h again (the compiler did not hoist it out
+    /// of the neighbour store's loop: docs/benchmarks.md, session 30).
+    struct AtLength {
+        Scalar inv_h, w_scale, dw_scale;
+        [[nodiscard]] Scalar W(Scalar r) const { return w_scale * Shape::f(r * inv_h); }
+        [[nodiscard]] Scalar gradient_factor(Scalar r) const { return r > Scalar(0) ? dw_scale * Shape::df(r * inv_h) / r : Scalar(0); }
+    };
+    [[nodiscard]] AtLength at_length(Scalar h) const {
+        const Scalar inv_h = Scalar(1) / h;
+        return {inv_h, sigma() * inv_h_pow(inv_h), sigma() * inv_h_pow(inv_h) * inv_h};
+    }
+
 private:
     static constexpr Scalar sigma() { return static_cast<Scalar>(Shape::sigma); }
     static Scalar inv_h_pow(Scalar inv_h) {

@@ -98,14 +98,12 @@ struct BasicMorrisViscosity {
         detail::particle_viscosities<newtonian>(hood, mass, v, rho, is_fluid, mu_of, correction, scratch);
         // Each pair once (Hood::for_each_pair_in_parallel): c_ji (v_j - v_i) is c_ij (v_i - v_j)
         // with m_i for m_j and the sign flipped (r.grad W is the same from either side).
-        const auto& kernel = hood.kernel();
-        const S h = hood.h();
         hood.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const Vec<S, Dim>& rij, S r2) {
             const bool fluid_i = is_fluid[i] != 0, fluid_j = is_fluid[j] != 0;
             if (!fluid_i && !fluid_j) return;
             if (!(fluid_i && fluid_j) && !takes_part(fluid_i ? j : i)) return;
             const S r = std::sqrt(r2);
-            const Vec<S, Dim> g = kernel.gradW(rij, r, h);
+            const Vec<S, Dim> g = hood.gradW(rij, r);
             const Vec<S, Dim> vij = v[i] - v[j];
             if (fluid_i && fluid_j) {
                 const S c = detail::morris_coefficient(S(1), pair_sum(i, j, mu[i], mu[j]), rho[i], rho[j], rij, r, g, eta_sq);

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cstddef>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -13,12 +14,48 @@
 
 namespace shoal::detail {
 
+/// One chunk's entries (column, value), appended in place. The storage is kept from one use to
+/// the next and grows by doubling, out of line; `push` is a compare and a store. (Through
+/// std::vector::emplace_back, which the compiler did not inline, the PPE's assembly made a call
+/// per entry: 6.5 % of the ISPH step; docs/benchmarks.md, session 30.)
+template <class S>
+class EntryBuffer {
+public:
+    struct Entry {
+        int column;
+        S value;
+    };
+    void clear() { used_ = 0; }
+    /// Room for at least `entries` without growing.
+    void reserve(std::size_t entries) {
+        if (entries > capacity_) reallocate(entries);
+    }
+    void push(int column, S value) {
+        if (used_ == capacity_) reallocate(std::max<std::size_t>(1024, 2 * capacity_));
+        storage_[used_++] = Entry{column, value};
+    }
+    [[nodiscard]] std::size_t size() const { return used_; }
+    Entry& operator[](std::size_t k) { return storage_[k]; }
+    [[nodiscard]] const Entry* begin() const { return storage_.get(); }
+    [[nodiscard]] const Entry* end() const { return storage_.get() + used_; }
+
+private:
+    void reallocate(std::size_t capacity) {
+        std::unique_ptr<Entry[]> grown(new Entry[capacity]);  // not value-initialised: written before read
+        std::copy(storage_.get(), storage_.get() + used_, grown.get());
+        storage_ = std::move(grown);
+        capacity_ = capacity;
+    }
+    std::unique_ptr<Entry[]> storage_;
+    std::size_t capacity_ = 0, used_ = 0;
+};
+
 /// Z (rows x cols) from the first `chunk_count` chunks of entries: chunk c holds, as (column,
 /// value), the entries of rows c x rows_per_chunk onwards, row after row; count[i + 1] holds the
 /// number of entries of row i (count[0] = 0), and is turned into Z's row starts. Each chunk is
 /// copied to its place (chunks side by side on the threads): Z does not depend on them.
 template <class S>
-void gather_chunks(Eigen::Index rows, Eigen::Index cols, std::size_t rows_per_chunk, const std::vector<std::vector<std::pair<int, S>>>& chunks,
+void gather_chunks(Eigen::Index rows, Eigen::Index cols, std::size_t rows_per_chunk, const std::vector<EntryBuffer<S>>& chunks,
                    std::size_t chunk_count, std::vector<int>& count, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
     for (std::size_t i = 0; i < static_cast<std::size_t>(rows); ++i) count[i + 1] += count[i];
     Z.resize(rows, cols);

@@ -43,7 +43,7 @@ namespace shoal {
 /// copies them as they grow.
 template <class S>
 struct CsrScratch {
-    std::vector<std::vector<std::pair<int, S>>> buffer;
+    std::vector<detail::EntryBuffer<S>> buffer;
     std::vector<int> count;
 };
 
@@ -73,7 +73,7 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
         const std::size_t begin = static_cast<std::size_t>(c) * csr_rows_per_chunk, end = std::min(n, begin + csr_rows_per_chunk);
         for (std::size_t k = begin; k < end; ++k) {
             const std::size_t row_start = entries.size();
-            row(k, [&](std::size_t col, S v) { entries.emplace_back(static_cast<int>(col), v); });
+            row(k, [&](std::size_t col, S v) { entries.push(static_cast<int>(col), v); });
             // Eigen wants sorted column indices within a row. A row emitted in column order
             // (ConsistentLaplacian's merged rows) is left as it is; the others, a few dozen
             // entries in the neighbour search's order, by insertion (stable: equal columns keep
@@ -81,7 +81,7 @@ void assemble_csr(std::size_t n, RowVisitor&& row, Eigen::SparseMatrix<S, Eigen:
             for (std::size_t next = row_start + 1; next < entries.size(); ++next) {
                 const auto entry = entries[next];
                 std::size_t to = next;
-                for (; to > row_start && entries[to - 1].first > entry.first; --to) entries[to] = entries[to - 1];
+                for (; to > row_start && entries[to - 1].column > entry.column; --to) entries[to] = entries[to - 1];
                 entries[to] = entry;
             }
             count[k + 1] = static_cast<int>(entries.size() - row_start);

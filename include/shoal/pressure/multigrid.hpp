@@ -105,13 +105,13 @@ inline constexpr Eigen::Index rows_per_chunk = 512;
 /// has its own output, copied into place in row order: Z does not depend on the threads.
 template <class S, class Fill>
 void build_rows(Eigen::Index rows, Eigen::Index cols, Fill&& fill, Eigen::SparseMatrix<S, Eigen::RowMajor, int>& Z) {
-    std::vector<std::vector<std::pair<int, S>>> entries(static_cast<std::size_t>((rows + rows_per_chunk - 1) / rows_per_chunk));
+    std::vector<EntryBuffer<S>> entries(static_cast<std::size_t>((rows + rows_per_chunk - 1) / rows_per_chunk));
     std::vector<int> count(static_cast<std::size_t>(rows) + 1, 0);
     for_chunks(rows, rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
         auto& out = entries[static_cast<std::size_t>(begin / rows_per_chunk)];
         out.reserve(static_cast<std::size_t>(end - begin) * 16);  // a guess; the multigrid's rows hold 5-25
         fill(begin, end, [&](Eigen::Index i, int j, S value) {
-            out.emplace_back(j, value);
+            out.push(j, value);
             ++count[static_cast<std::size_t>(i) + 1];
         });
     });
