@@ -623,6 +623,7 @@ private:
             // be relieved in a closed box, and left in the source it drains into the pinned
             // particle (rho 1200 within 45 steps). Its volume-weighted mean is removed.
             if (pinned < nu) remove_mean_source(m, b, pinned);
+            if constexpr (Laplacian::consistent) build_gradient_rows(m);
             // Row k: fluid -> -(PPE Laplacian); wall -> s_w (P_w - sum_f (W_wf / sum W) P_f), s_w its scale.
             auto row = [&](std::size_t k, auto&& emit) {
                 const std::size_t i = particle_of_[k];
@@ -778,6 +779,47 @@ private:
         return numerator * rij.dot(g) / (denominator * (rij.squaredNorm() + eta_sq));
     }
 
+    // The gradient rows that consistent rows read: for each fluid particle i with a consistent row
+    // or in reach of one, the coefficients grad_weight(i, k) grad W_ik of G_i's unknowns P_k (k
+    // != i; columns of known pressure left out), from the kept pairs. A two-ring row reads about
+    // 20 of them, so each is built once here rather than once per row that reads it (dam break,
+    // cubic spline, a/dx = 100, one thread: the consistent rows took 1.9 ms of a 38 ms step;
+    // docs/benchmarks.md, session 30).
+    void build_gradient_rows(std::span<const Scalar> m) {
+        const std::size_t n = unknown_of_.size();
+        gradient_row_start_.assign(n + 1, 0);
+        std::vector<std::size_t>& count = gradient_row_count_;
+        count.assign(n, 0);
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (!is_fluid_[i]) return;
+            bool needed = consistent_rows_[i] != 0;
+            if (!needed)
+                hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar) { needed = needed || consistent_rows_[j] != 0; });
+            if (!needed) return;
+            std::size_t entries = 0;
+            hood_.for_each_neighbour_r2(i, [&](std::size_t k, const vec_type&, Scalar) { entries += unknown_of_[k] >= 0; });
+            count[i] = entries + 1;  // + 1: the row is built (an empty one is still marked)
+        });
+        for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] = gradient_row_start_[i] + (count[i] > 0 ? count[i] - 1 : 0);
+        gradient_column_.resize(gradient_row_start_[n]);
+        gradient_coefficient_.resize(gradient_row_start_[n]);
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
+            if (count[i] == 0) return;
+            std::size_t at = gradient_row_start_[i];
+            hood_.for_each_neighbour_gradient(i, [&](std::size_t k, const vec_type&, const vec_type& g) {
+                if (unknown_of_[k] < 0) return;
+                gradient_column_[at] = static_cast<std::uint32_t>(k);
+                gradient_coefficient_[at] = grad_weight(m, i, k) * g;
+                ++at;
+            });
+        });
+    }
+    // f(k, c) over the gradient row of particle i (built by build_gradient_rows).
+    template <class F>
+    void for_each_in_gradient_row(std::size_t i, F&& f) const {
+        for (std::size_t at = gradient_row_start_[i], end = gradient_row_start_[i + 1]; at < end; ++at) f(gradient_column_[at], gradient_coefficient_[at]);
+    }
+
     // Row of -div(G) at fluid particle i (ConsistentLaplacian), G_j = 0 on walls; entries on
     // the same column are merged before they are emitted (a per-thread dense accumulator).
     template <class Emit>
@@ -789,37 +831,33 @@ private:
         touched.clear();
         const auto m = p[field::mass];
         auto add = [&](std::size_t col, Scalar value) {
-            if (unknown_of_[col] < 0) return;  // known pressure (free surface, released wall): P = 0
             if (acc[col] == Scalar(0)) touched.push_back(col);
             acc[col] += value;
             if (acc[col] == Scalar(0)) acc[col] = std::numeric_limits<Scalar>::min();  // keep it listed
+        };
+        auto add_if_unknown = [&](std::size_t col, Scalar value) {
+            if (unknown_of_[col] >= 0) add(col, value);  // known pressure (free surface, released wall): P = 0
         };
         const auto lambda = static_cast<Scalar>(options_.laplacian.morris_blend);
         if (lambda > Scalar(0)) {
             const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
             hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
                 const Scalar a = lambda * morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
-                add(i, a);
-                add(j, -a);
+                add_if_unknown(i, a);
+                add_if_unknown(j, -a);
             });
         }
         const Scalar weight = Scalar(1) - lambda;
         const vec_type d_i = weight * div_self_[i];
-        // The neighbours and kernel gradients of a (fluid) particle's gradient row, from the pairs
-        // the neighbourhood kept at r* (Options::keep_neighbour_pairs): a two-ring row then
-        // evaluates no kernel.
-        auto for_each_in_gradient_row = [&](std::size_t of, auto&& f) {
-            hood_.for_each_neighbour_gradient(of, [&](std::size_t j, const vec_type&, const vec_type& g) { f(j, g); });
-        };
         // d_i . G_i
-        add(i, d_i.dot(grad_self_[i]));
-        for_each_in_gradient_row(i, [&](std::size_t k, const vec_type& g) { add(k, grad_weight(m, i, k) * d_i.dot(g)); });
+        add_if_unknown(i, d_i.dot(grad_self_[i]));
+        for_each_in_gradient_row(i, [&](std::size_t k, const vec_type& c) { add(k, d_i.dot(c)); });
         // -sum_j div_weight(i,j) grad W_ij . G_j over moving (fluid) neighbours j
-        for_each_in_gradient_row(i, [&](std::size_t j, const vec_type& gij) {
+        hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type&, const vec_type& gij) {
             if (!is_fluid_[j]) return;
             const vec_type w = weight * div_weight(m, i, j) * gij;
-            add(j, -w.dot(grad_self_[j]));
-            for_each_in_gradient_row(j, [&](std::size_t k, const vec_type& gjk) { add(k, -grad_weight(m, j, k) * w.dot(gjk)); });
+            add_if_unknown(j, -w.dot(grad_self_[j]));
+            for_each_in_gradient_row(j, [&](std::size_t k, const vec_type& c) { add(k, -w.dot(c)); });
         });
         std::sort(touched.begin(), touched.end());
         for (std::size_t col : touched) {
@@ -858,6 +896,10 @@ private:
     std::vector<unsigned char> is_fluid_;
     std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_, wall_row_scale_;
     std::vector<Scalar> inverse_density_, inverse_density_squared_;  // see set_force_density
+    // The gradient rows of build_gradient_rows: particle i's are [start[i], start[i + 1]).
+    std::vector<std::size_t> gradient_row_start_, gradient_row_count_;
+    std::vector<std::uint32_t> gradient_column_;
+    std::vector<vec_type> gradient_coefficient_;
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<std::ptrdiff_t> unknown_of_;

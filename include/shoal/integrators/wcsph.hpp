@@ -402,10 +402,10 @@ private:
         }
         // Each pair once, added to both particles (walls take nothing): with grad_j W_ji =
         // -grad_i W_ij the pressure, artificial-viscosity, continuity and Morris terms of j are
-        // those of i with m_i for m_j and the sign of the vector terms flipped. Per pair one
-        // division, q = 1/(r^2 + eta^2) (two where the artificial viscosity acts); 1/rho and
+        // those of i with m_i for m_j and the sign of the vector terms flipped. Per pair two
+        // divisions, the kernel gradient's 1/r (hood_.gradW: the powers of 1/h are worked out
+        // once) and q = 1/(r^2 + eta^2) (three where the artificial viscosity acts); 1/rho and
         // P/rho^2 come from the per-particle arrays filled above.
-        const kernel_type& kernel = hood_.kernel();
         const Scalar diffusion = Scalar(2) * delta * h * c0;
         if constexpr (fused_viscosity && !Rheology::is_newtonian) {
             if (viscous) {
@@ -428,7 +428,7 @@ private:
             const bool fluid_i = is_fluid_[i] != 0, fluid_j = is_fluid_[j] != 0;
             if (!fluid_i && !fluid_j) return;
             const Scalar r = std::sqrt(r2);
-            const vec_type gw = kernel.gradW(rij, r, h);
+            const vec_type gw = hood_.gradW(rij, r);
             const vec_type vij = v[i] - v[j];
             const Scalar q = Scalar(1) / (r2 + eta_sq);
             const Scalar rg_over_r2 = rij.dot(gw) * q;  // <= 0, the same seen from j

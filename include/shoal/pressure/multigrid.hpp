@@ -173,7 +173,7 @@ void sparse_product(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& X, const
 /// piecewise-constant tentative prolongator P0, smoothed P = (I - omega D^-1 A) P0 with
 /// omega = 4 / (3 lambda_max(D^-1 A)) (on the finest level lambda_max is bounded by Gershgorin's
 /// theorem, elsewhere estimated), restriction R = P^T, coarse operator R A P; the coarsest
-/// level (at most `coarse_size` unknowns) is solved by dense LU. Application: one V-cycle with
+/// level (at most `coarse_size` unknowns) is solved by a direct LU (sparse, dense where that needs pivoting). Application: one V-cycle with
 /// `sweeps` damped-Jacobi sweeps before and after each coarse correction, from a zero guess
 /// (a fixed linear operator, as a Krylov preconditioner must be).
 template <class S>
@@ -257,7 +257,13 @@ public:
             if (coarse.A.rows() > coarse_size && levels_.size() < static_cast<std::size_t>(max_levels))
                 agg = aggregate(coarse.A, theta, aggregates);
         }
-        coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));  // the coarsest level: a direct solve
+        // The coarsest level: a direct solve, by a sparse LU without pivoting where every pivot
+        // passes (SymmetricPatternLU's test), by a dense LU with partial pivoting otherwise. On the
+        // dam break's PPE (243 coarsest unknowns, 5,465 non-zeros) the dense factorisation took
+        // 0.65 ms at the end of a new hierarchy's set-up, and each V-cycle's solve 13 us
+        // (docs/benchmarks.md, session 30).
+        coarse_sparse_ = coarse_lu_.compute(Eigen::SparseMatrix<S>(levels_.back().A));
+        if (!coarse_sparse_) coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));
     }
 
     /// Keeps the hierarchy (prolongators, coarse operators, coarse LU, the finest smoother's
@@ -480,7 +486,7 @@ private:
     void cycle(std::size_t l, const vector_type& b, vector_type& x) const {
         const Level& L = levels_[l];
         if (l + 1 == levels_.size()) {
-            x = coarse_.solve(b);
+            x = coarse_sparse_ ? coarse_lu_.solve(b) : vector_type(coarse_.solve(b));
             return;
         }
         const Eigen::Index n = L.A.rows();
@@ -537,6 +543,8 @@ private:
     std::vector<int> finest_agg_;  // aggregate_finest's result, for finish
     int finest_aggregates_ = 0;
     Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> coarse_;
+    SymmetricPatternLU<S> coarse_lu_;  // the coarsest level's sparse LU, used where coarse_sparse_
+    bool coarse_sparse_ = false;
     Eigen::ComputationInfo info_ = Eigen::Success;
 };
 
