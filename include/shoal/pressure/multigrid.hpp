@@ -173,9 +173,10 @@ void sparse_product(const Eigen::SparseMatrix<S, Eigen::RowMajor, int>& X, const
 /// piecewise-constant tentative prolongator P0, smoothed P = (I - omega D^-1 A) P0 with
 /// omega = 4 / (3 lambda_max(D^-1 A)) (on the finest level lambda_max is bounded by Gershgorin's
 /// theorem, elsewhere estimated), restriction R = P^T, coarse operator R A P; the coarsest
-/// level (at most `coarse_size` unknowns) is solved by a direct LU (sparse, dense where that needs pivoting). Application: one V-cycle with
-/// `sweeps` damped-Jacobi sweeps before and after each coarse correction, from a zero guess
-/// (a fixed linear operator, as a Krylov preconditioner must be).
+/// level (at most `coarse_size` unknowns) is solved by a direct LU (sparse; dense where the
+/// sparse one would need pivoting). Application: one V-cycle with `sweeps` damped-Jacobi sweeps
+/// before and after each coarse correction, from a zero guess (a fixed linear operator, as a
+/// Krylov preconditioner must be).
 template <class S>
 class AggregationAMG {
 public:
@@ -477,10 +478,10 @@ private:
     }
 
     // The V-cycle, each step one pass over the rows (in parallel where the matrix has more than
-    // detail::parallel_nonzeros entries, as Eigen's products) in the instance's storage: the same
-    // arithmetic as the Eigen expressions x = omega D^-1 b; r = b - A x; b_c = R r; x += P x_c;
-    // x += omega D^-1 (b - A x), term for term (the same result, bit for bit), without their
-    // temporaries. Measured on captured dam-break PPEs (cubic spline, dx = 0.01 m, 2 threads;
+    // detail::parallel_nonzeros entries, as Eigen's products) in the instance's storage: the
+    // Eigen expressions x = omega D^-1 b; r = b - A x; b_c = R r; x += P x_c;
+    // x += omega D^-1 (b - A x) without their temporaries, each row product in `row_times`'s
+    // four partial sums (equal to Eigen's to round-off, whatever the thread count). Measured on captured dam-break PPEs (cubic spline, dx = 0.01 m, 2 threads;
     // docs/benchmarks.md, session 27), one SurfaceBlockAMG application: 1.20-1.26 ms -> 0.93-0.98
     // ms in step 5, 2.5-3.0 -> 2.0 ms in step 800 (a block of 6,759 unknowns).
     void cycle(std::size_t l, const vector_type& b, vector_type& x) const {
@@ -826,8 +827,8 @@ private:
         // The set-up as OpenMP tasks on up to two threads. One takes the block's matrix and LU.
         // The other builds the surrogate, copies A for `solve` and keeps or rebuilds the
         // multigrid hierarchy; a new hierarchy's finest spectral estimate is a task of its own,
-        // and its row loops (the prolongator, the Galerkin products, Gershgorin's bound) go in
-        // chunks that a thread done with its task joins. Each chunk writes its own rows: the
+        // and the row loops (the prolongator, the Galerkin products, Gershgorin's bound, the
+        // power iteration) go in chunks that a thread done with its task joins. Each chunk writes its own rows: the
         // result does not depend on the threads. The LU's elimination order is carried from the
         // last set-up while the hierarchy is kept (see `carried_order`). Measured on the PPE of
         // step 5 of the dam break (cubic spline, a/dx = 100, 2 threads; docs/benchmarks.md,
