@@ -94,6 +94,25 @@ TEMPLATE_TEST_CASE("dW/dr matches a central finite difference", "[kernels]", SHO
     }
 }
 
+// RadialKernel::at_length works out the powers of 1/h once; the values must be W(r, h) and
+// gradW's factor (dW/dr) / r exactly, so that the loops that use it sum the same numbers.
+TEMPLATE_TEST_CASE("at_length gives W and gradW's factor bit for bit", "[kernels]", SHOAL_ALL_KERNELS(double), SHOAL_ALL_KERNELS(float)) {
+    using K = TestType;
+    using S = typename K::scalar_type;
+    const K kernel{};
+    for (const S h : {S(0.013), S(0.5), S(1.3)}) {
+        const auto at = kernel.at_length(h);
+        int differences = 0;
+        for (int k = 0; k <= 400; ++k) {
+            const S r = S(k) / S(400) * K::support * h * S(1.01);  // beyond the support too
+            const S factor = r > S(0) ? kernel.dWdr(r, h) / r : S(0);
+            differences += at.W(r) != kernel.W(r, h);
+            differences += at.gradient_factor(r) != factor;
+        }
+        CHECK(differences == 0);
+    }
+}
+
 TEMPLATE_TEST_CASE("W is non-negative and non-increasing in r", "[kernels]", SHOAL_ALL_KERNELS(double),
                    SHOAL_ALL_KERNELS(float)) {
     using S = typename TestType::scalar_type;

@@ -16,18 +16,23 @@ namespace {
 template <int Dim>
 using Hood = shoal::Neighbourhood<Dim, double, shoal::CubicSpline<Dim, double>, shoal::CellList<Dim, double>>;
 
-// Every visit of the two sweeps, (i, j, rij, r, grad W) and (i, j, rij, r2), in visiting order.
+// Every visit of the sweeps, (i, j, rij, r, grad W) and (i, j, rij, r2), in visiting order; the
+// sweep without r (for_each_neighbour_gradient) must give the first one's (i, j, rij, grad W).
 template <int Dim>
 auto sweeps(const Hood<Dim>& hood, std::size_t n) {
     using V = shoal::Vec<double, Dim>;
     std::vector<std::tuple<std::size_t, std::size_t, V, double, V>> with_gradient;
     std::vector<std::tuple<std::size_t, std::size_t, V, double>> with_r2;
+    std::vector<std::tuple<std::size_t, std::size_t, V, V>> gradient_only, gradient_of_first;
     std::vector<std::size_t> counts;
     for (std::size_t i = 0; i < n; ++i) {
         hood.for_each_neighbour(i, [&](std::size_t j, const V& rij, double r, const V& g) { with_gradient.emplace_back(i, j, rij, r, g); });
         hood.for_each_neighbour_r2(i, [&](std::size_t j, const V& rij, double r2) { with_r2.emplace_back(i, j, rij, r2); });
+        hood.for_each_neighbour_gradient(i, [&](std::size_t j, const V& rij, const V& g) { gradient_only.emplace_back(i, j, rij, g); });
         counts.push_back(hood.neighbour_count(i));
     }
+    for (const auto& [i, j, rij, r, g] : with_gradient) gradient_of_first.emplace_back(i, j, rij, g);
+    CHECK(gradient_only == gradient_of_first);
     return std::make_tuple(with_gradient, with_r2, counts);
 }
 

@@ -321,6 +321,34 @@ TEST_CASE("sparse_product: Eigen's product to round-off, and the same for 1 and 
     CHECK(same_bits);
 }
 
+// detail::row_times sums a row in four partial sums: Eigen's product (one sum) to round-off, for
+// rows of every length from 0 to 13 (the four-wide part and the tail), compressed or not.
+TEST_CASE("row_times: Eigen's row product to round-off for rows of 0 to 13 entries", "[pressure][amg]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    const int rows = 14 * 20, cols = 50;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < rows; ++i)
+        for (int k = 0; k < i % 14; ++k) t.emplace_back(i, (7 * k + i) % cols, value(rng));
+    Matrix M(rows, cols);
+    M.setFromTriplets(t.begin(), t.end());
+    Vector v(cols);
+    for (int j = 0; j < cols; ++j) v[j] = value(rng);
+    const Vector eigen = M * v;
+    double worst = 0;
+    for (const bool compressed : {true, false}) {
+        Matrix copy = M;
+        if (!compressed) copy.uncompress();
+        for (int i = 0; i < rows; ++i) {
+            double scale = 0;
+            for (Matrix::InnerIterator it(M, i); it; ++it) scale += std::abs(it.value() * v[it.col()]);
+            worst = std::max(worst, std::abs(shoal::detail::row_times(copy, i, v) - eigen[i]) / std::max(scale, 1e-300));
+        }
+    }
+    std::printf("row_times: worst |row_times - Eigen| / sum |a_ij v_j| = %.1e (tol 1e-15)\n", worst);
+    CHECK(worst < 1e-15);
+}
+
 // The whole preconditioner, set up and applied with 1 and with 2 threads, gives the same bits
 // (the set-up's tasks and chunks, the V-cycle's parallel row loops).
 TEST_CASE("SurfaceBlockAMG: the same preconditioned vector, bit for bit, for 1 and 2 threads", "[pressure][amg]") {
