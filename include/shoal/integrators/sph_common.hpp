@@ -162,12 +162,9 @@ public:
     template <class F>
     void for_each_neighbour(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            const vec_type xi = kept_x_[i];
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
-                const std::size_t j = pair_j_[k];
-                const vec_type rij = kept_rij(xi, j);
+            for_each_kept_pair(i, [&](std::size_t k, std::size_t j, const vec_type& rij) {
                 f(j, rij, std::sqrt(rij.squaredNorm()), vec_type(pair_factor_[k] * rij));
-            }
+            });
             return;
         }
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) {
@@ -182,12 +179,7 @@ public:
     template <class F>
     void for_each_neighbour_gradient(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            const vec_type xi = kept_x_[i];
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
-                const std::size_t j = pair_j_[k];
-                const vec_type rij = kept_rij(xi, j);
-                f(j, rij, vec_type(pair_factor_[k] * rij));
-            }
+            for_each_kept_pair(i, [&](std::size_t k, std::size_t j, const vec_type& rij) { f(j, rij, vec_type(pair_factor_[k] * rij)); });
             return;
         }
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r2) { f(j, rij, gradW(rij, std::sqrt(r2))); });
@@ -197,12 +189,7 @@ public:
     template <class F>
     void for_each_neighbour_r2(std::size_t i, F&& f) const {
         if (pairs_kept_) {
-            const vec_type xi = kept_x_[i];
-            for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
-                const std::size_t j = pair_j_[k];
-                const vec_type rij = kept_rij(xi, j);
-                f(j, rij, rij.squaredNorm());
-            }
+            for_each_kept_pair(i, [&](std::size_t, std::size_t j, const vec_type& rij) { f(j, rij, rij.squaredNorm()); });
             return;
         }
         search_.for_each_neighbour(i, f);
@@ -288,6 +275,15 @@ private:
             store_pairs(i, pair_start_[i], room);
         }
         pairs_kept_ = true;
+    }
+    // f(k, j, r_ij) over particle i's kept pairs (k: the pair's slot), in the search's order.
+    template <class F>
+    void for_each_kept_pair(std::size_t i, F&& f) const {
+        const vec_type xi = kept_x_[i];
+        for (std::size_t k = pair_start_[i], end = k + pair_count_[i]; k < end; ++k) {
+            const std::size_t j = pair_j_[k];
+            f(k, j, kept_rij(xi, j));
+        }
     }
     // r_ij = x_i - x_j of a kept pair as the search computes it (the minimum image on periodic axes).
     [[nodiscard]] vec_type kept_rij(const vec_type& xi, std::size_t j) const {

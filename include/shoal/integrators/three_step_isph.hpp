@@ -755,11 +755,7 @@ private:
     // extends the fluid it bounds, so in the pair mean it takes fluid i's rho0 (its own volume
     // V0_j stays): with the walls' phase-0 density, sand (2000) on a floor saw a pair density of
     // 1500 and its bottom rows came out up to 1.8 % of the bottom pressure too high.
-    [[nodiscard]] Scalar morris_coefficient(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
-        const auto [numerator, denominator] = morris_fraction(m, i, j);
-        return numerator / denominator;
-    }
-    // The same as a numerator and a denominator, so that a pair weight takes one division.
+    // As a numerator and a denominator, so that a pair weight takes one division.
     [[nodiscard]] std::pair<Scalar, Scalar> morris_fraction(std::span<const Scalar> m, std::size_t i, std::size_t j) const {
         if constexpr (multiphase) {
             const Scalar ss = rho_force_[i] / rho0_[i] + rho_force_[j] / rho0_[j];
@@ -796,11 +792,9 @@ private:
             if (!needed)
                 hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar) { needed = needed || consistent_rows_[j] != 0; });
             if (!needed) return;
-            std::size_t entries = 0;
-            hood_.for_each_neighbour_r2(i, [&](std::size_t k, const vec_type&, Scalar) { entries += unknown_of_[k] >= 0; });
-            count[i] = entries + 1;  // + 1: the row is built (an empty one is still marked)
+            hood_.for_each_neighbour_r2(i, [&](std::size_t k, const vec_type&, Scalar) { count[i] += unknown_of_[k] >= 0; });
         });
-        for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] = gradient_row_start_[i] + (count[i] > 0 ? count[i] - 1 : 0);
+        for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] = gradient_row_start_[i] + count[i];
         gradient_column_.resize(gradient_row_start_[n]);
         gradient_coefficient_.resize(gradient_row_start_[n]);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
@@ -841,8 +835,8 @@ private:
         const auto lambda = static_cast<Scalar>(options_.laplacian.morris_blend);
         if (lambda > Scalar(0)) {
             const Scalar eta_sq = options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h();
-            hood_.for_each_neighbour(i, [&](std::size_t j, const vec_type& rij, Scalar r, const vec_type& g) {
-                const Scalar a = lambda * morris_coefficient(m, i, j) * rij.dot(g) / (r * r + eta_sq);
+            hood_.for_each_neighbour_gradient(i, [&](std::size_t j, const vec_type& rij, const vec_type& g) {
+                const Scalar a = lambda * morris_weight(m, i, j, rij, g, eta_sq);
                 add_if_unknown(i, a);
                 add_if_unknown(j, -a);
             });
