@@ -18,8 +18,12 @@ namespace shoal::detail {
 /// the next and grows by doubling, out of line; `push` is a compare and a store. (Through
 /// std::vector::emplace_back, which the compiler did not inline, the PPE's assembly made a call
 /// per entry: 6.5 % of the ISPH step; docs/benchmarks.md, session 30.)
+/// Each buffer has a cache line of its own: neighbouring chunks go to different threads, and
+/// with the buffers' counters 24 bytes apart every `push` fought over one line. The PPE's
+/// assembly on 2 threads then took as long as on one (3.2 ms, dam break at a/dx = 100); aligned,
+/// 2.1 ms (docs/benchmarks.md, session 31).
 template <class S>
-class EntryBuffer {
+class alignas(64) EntryBuffer {
 public:
     struct Entry {
         int column;

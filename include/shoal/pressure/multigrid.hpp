@@ -358,12 +358,13 @@ private:
         const Eigen::Index rows = A.rows();
         std::vector<S> bound(static_cast<std::size_t>((rows + detail::rows_per_chunk - 1) / detail::rows_per_chunk), S(0));
         detail::for_chunks(rows, detail::rows_per_chunk, [&](Eigen::Index begin, Eigen::Index end) {
-            S& chunk_bound = bound[static_cast<std::size_t>(begin / detail::rows_per_chunk)];
+            S chunk_bound = 0;  // stored once: the chunks' slots share cache lines
             for (Eigen::Index i = begin; i < end; ++i) {
                 S row = 0;
                 for (typename matrix_type::InnerIterator it(A, i); it; ++it) row += std::abs(it.value());
                 chunk_bound = std::max(chunk_bound, row * std::abs(inv_diag[i]));
             }
+            bound[static_cast<std::size_t>(begin / detail::rows_per_chunk)] = chunk_bound;
         });
         S largest = S(1e-12);
         for (const S b : bound) largest = std::max(largest, b);
