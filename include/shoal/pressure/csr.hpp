@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Row-major sparse matrices put together from rows built chunk by chunk (the PPE's
+/// \brief Row-major sparse matrices: their products with vectors (`detail::row_times`,
+/// `detail::multiply`), and matrices put together from rows built chunk by chunk (the PPE's
 /// assembly, `assemble_csr`, and the multigrid set-up's products, `detail::build_rows`).
 
 #include <Eigen/SparseCore>
@@ -13,6 +14,47 @@
 #include "shoal/core/parallel.hpp"
 
 namespace shoal::detail {
+
+/// Products with more non-zeros than this run in parallel (Eigen's own threshold for its products).
+inline constexpr Eigen::Index parallel_nonzeros = 20000;
+
+/// Row i of M times v (M row-major), in four partial sums: entries k = 4q + s go to sum s, and
+/// the sums are added as (s0 + s1) + (s2 + s3). One running sum waited on each addition in
+/// turn; four keep four in flight. The result depends on the row alone, not on the thread
+/// count, and differs from Eigen's product (one sum in column order) by round-off.
+template <class Matrix, class Vector>
+[[gnu::always_inline]] inline typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector& v) {
+    using S = typename Vector::Scalar;
+    const auto* column = M.innerIndexPtr();
+    const auto* value = M.valuePtr();
+    Eigen::Index k = M.outerIndexPtr()[i];
+    const Eigen::Index end = M.isCompressed() ? M.outerIndexPtr()[i + 1] : k + M.innerNonZeroPtr()[i];
+    S s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (; k + 4 <= end; k += 4) {
+        s0 += value[k] * v[column[k]];
+        s1 += value[k + 1] * v[column[k + 1]];
+        s2 += value[k + 2] * v[column[k + 2]];
+        s3 += value[k + 3] * v[column[k + 3]];
+    }
+    for (; k < end; ++k) s0 += value[k] * v[column[k]];
+    return (s0 + s1) + (s2 + s3);
+}
+
+/// f(i) for i in [0, n), on all threads when `parallel`.
+template <class F>
+void for_rows(Eigen::Index n, [[maybe_unused]] bool parallel, F&& f) {  // (unused without OpenMP)
+    SHOAL_OMP(parallel for schedule(static) if (parallel))
+    for (Eigen::Index i = 0; i < n; ++i) f(i);
+}
+
+/// y = A x for a row-major matrix, each row by `row_times`, on all threads where A has more
+/// than `parallel_nonzeros` entries (Eigen's product, dynamically scheduled, took 0.100 ms where
+/// this takes 0.089 ms: the dam break's PPE at a/dx = 100, 2 threads; docs/benchmarks.md, session 31).
+template <class Matrix, class Vector>
+void multiply(const Matrix& A, const Vector& x, Vector& y) {
+    y.resize(A.rows());
+    for_rows(A.rows(), A.nonZeros() > parallel_nonzeros, [&](Eigen::Index i) { y[i] = row_times(A, i, x); });
+}
 
 /// One chunk's entries (column, value), appended in place. The storage is kept from one use to
 /// the next and grows by doubling, out of line; `push` is a compare and a store. (Through

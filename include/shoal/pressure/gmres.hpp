@@ -20,7 +20,20 @@
 #include <cstddef>
 #include <vector>
 
+#include "shoal/pressure/csr.hpp"
+
 namespace shoal {
+
+namespace detail {
+/// w = A v: `detail::multiply` for a row-major Eigen sparse matrix, Eigen's product otherwise.
+template <class Matrix, class Vector>
+void apply_matrix(const Matrix& A, const Vector& v, Vector& w) {
+    if constexpr (requires { A.innerIndexPtr(); } && Matrix::IsRowMajor)
+        multiply(A, v, w);
+    else
+        w.noalias() = A * v;
+}
+}  // namespace detail
 
 /// \brief Solves A x = b from the guess in x: GMRES(restart) with M as a right preconditioner
 /// (M.solve(v) approximates A^-1 v). Stops when the Arnoldi estimate of |b - A x| / |b| is at
@@ -46,7 +59,7 @@ int gmres(const Matrix& A, const Vector& b, Vector& x, const Preconditioner& M, 
     Vector w(b.size());
     int applications = 0;
     while (true) {
-        w.noalias() = A * x;
+        detail::apply_matrix(A, x, w);
         w = b - w;
         const S beta = w.norm();
         relative_residual = static_cast<double>(beta / b_norm);
@@ -61,7 +74,7 @@ int gmres(const Matrix& A, const Vector& b, Vector& x, const Preconditioner& M, 
             if (Z.size() <= k) Z.emplace_back(b.size());
             Z[k] = M.solve(V[k]);
             ++applications;
-            w.noalias() = A * Z[k];
+            detail::apply_matrix(A, Z[k], w);
             const auto c = static_cast<Eigen::Index>(k);
             for (std::size_t j = 0; j <= k; ++j) {  // modified Gram-Schmidt
                 const auto r = static_cast<Eigen::Index>(j);

@@ -50,38 +50,6 @@
 namespace shoal {
 
 namespace detail {
-/// Products with more non-zeros than this run in parallel (Eigen's own threshold for its products).
-inline constexpr Eigen::Index parallel_nonzeros = 20000;
-
-/// Row i of M times v (M row-major), in four partial sums: entries k = 4q + s go to sum s, and
-/// the sums are added as (s0 + s1) + (s2 + s3). One running sum waited on each addition in
-/// turn; four keep four in flight. The result depends on the row alone, not on the thread
-/// count, and differs from Eigen's product (one sum in column order) by round-off.
-template <class Matrix, class Vector>
-[[gnu::always_inline]] inline typename Vector::Scalar row_times(const Matrix& M, Eigen::Index i, const Vector& v) {
-    using S = typename Vector::Scalar;
-    const auto* column = M.innerIndexPtr();
-    const auto* value = M.valuePtr();
-    Eigen::Index k = M.outerIndexPtr()[i];
-    const Eigen::Index end = M.isCompressed() ? M.outerIndexPtr()[i + 1] : k + M.innerNonZeroPtr()[i];
-    S s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    for (; k + 4 <= end; k += 4) {
-        s0 += value[k] * v[column[k]];
-        s1 += value[k + 1] * v[column[k + 1]];
-        s2 += value[k + 2] * v[column[k + 2]];
-        s3 += value[k + 3] * v[column[k + 3]];
-    }
-    for (; k < end; ++k) s0 += value[k] * v[column[k]];
-    return (s0 + s1) + (s2 + s3);
-}
-
-/// f(i) for i in [0, n), on all threads when `parallel`.
-template <class F>
-void for_rows(Eigen::Index n, [[maybe_unused]] bool parallel, F&& f) {  // (unused without OpenMP)
-    SHOAL_OMP(parallel for schedule(static) if (parallel))
-    for (Eigen::Index i = 0; i < n; ++i) f(i);
-}
-
 /// f(begin, end) over [0, n) in chunks of `chunk`, each an OpenMP task: inside a parallel region
 /// the chunks go to whichever of its threads are free (a thread busy with another task joins in
 /// when it is done); outside one they run in order. Returns when every chunk is done.
@@ -263,7 +231,7 @@ public:
         // dam break's PPE (243 coarsest unknowns, 5,465 non-zeros) the dense factorisation took
         // 0.65 ms at the end of a new hierarchy's set-up, and each V-cycle's solve 13 us
         // (docs/benchmarks.md, session 30).
-        coarse_sparse_ = coarse_lu_.compute(Eigen::SparseMatrix<S>(levels_.back().A));
+        coarse_sparse_ = coarse_lu_.compute(Eigen::SparseMatrix<S>(levels_.back().A), &levels_.back().A);
         if (!coarse_sparse_) coarse_.compute(Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>(levels_.back().A));
     }
 
@@ -639,15 +607,16 @@ public:
         lu.setPivotThreshold(static_cast<S>(pivot_threshold));
     }
 
+    using row_matrix_type = typename SymmetricPatternLU<S>::row_matrix_type;
     /// Factorises A in the AMD order of A + A^T; true when it succeeded and is usable (see
-    /// `factorised`).
-    bool compute(const matrix_type& A) {
-        pivoted_ = !direct_.compute(A);
+    /// `factorised`). A_rows: A stored by rows, or null (see `SymmetricPatternLU::compute`).
+    bool compute(const matrix_type& A, const row_matrix_type* A_rows = nullptr) {
+        pivoted_ = !direct_.compute(A, A_rows);
         return !pivoted_ || pivot_in_order(A, direct_.ordering());
     }
     /// The same in the order given (see `SymmetricPatternLU::compute(A, order)`).
-    bool compute(const matrix_type& A, std::span<const int> order) {
-        pivoted_ = !direct_.compute(A, order);
+    bool compute(const matrix_type& A, std::span<const int> order, const row_matrix_type* A_rows = nullptr) {
+        pivoted_ = !direct_.compute(A, order, A_rows);
         return !pivoted_ || pivot_in_order(A, direct_.ordering());
     }
     /// The same with SparseLU's pivoting at once, not trying without it first (for a matrix
@@ -815,7 +784,7 @@ private:
             order_carried_ = false;
             hierarchy_age_ = hierarchy_reuse;  // the hierarchy, if any, is out of date: rebuild it next time
             hierarchy_kept_ = false;
-            info_ = lu_.compute(Eigen::SparseMatrix<S>(A)) ? Eigen::Success : Eigen::NumericalIssue;
+            info_ = lu_.compute(Eigen::SparseMatrix<S>(A), &A) ? Eigen::Success : Eigen::NumericalIssue;
             return *this;
         }
         block_.clear();
@@ -850,8 +819,10 @@ private:
             if (!block_.empty()) {
                 SHOAL_OMP(task shared(A, B, block_ok, order, position, pivoted_before))
                 {
-                    block_matrix(A, position, B);
-                    block_ok = order.empty() ? lu_.compute(B) : pivoted_before ? lu_.compute_pivoting(B, order) : lu_.compute(B, order);
+                    block_matrix(A, position, block_rows_, B);
+                    block_ok = order.empty()   ? lu_.compute(B, &block_rows_)
+                               : pivoted_before ? lu_.compute_pivoting(B, order)
+                                                : lu_.compute(B, order, &block_rows_);
                 }
             }
             surrogate(A, in_block, M);
@@ -962,12 +933,13 @@ private:
         M.prune(S(0));
     }
 
-    // The block's rows and columns of A (position: an unknown's place in the block, -1 outside).
-    // Positions increase with the unknown's index, so a row of A visited in column order gives
-    // the block's columns in order: the rows are written as they are read, then stored by column.
-    void block_matrix(const matrix_type& A, const std::vector<int>& position, Eigen::SparseMatrix<S>& B) const {
+    // The block's rows and columns of A (position: an unknown's place in the block, -1 outside),
+    // by rows and by columns. Positions increase with the unknown's index, so a row of A visited
+    // in column order gives the block's columns in order: the rows are written as they are read,
+    // then stored by column too (the LU reads both).
+    void block_matrix(const matrix_type& A, const std::vector<int>& position, matrix_type& rows, Eigen::SparseMatrix<S>& B) const {
         const auto size = static_cast<Eigen::Index>(block_.size());
-        matrix_type rows(size, size);
+        rows.resize(size, size);
         rows.reserve(A.nonZeros() * size / std::max<Eigen::Index>(A.rows(), 1) + size);
         for (std::size_t k = 0; k < block_.size(); ++k) {
             rows.startVec(static_cast<Eigen::Index>(k));
@@ -979,6 +951,7 @@ private:
     }
 
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
+    matrix_type block_rows_;  // the block's rows, kept for the LU (see block_matrix)
     mutable vector_type local_, correction_, residual_;  // solve's storage
     AggregationAMG<S> amg_;
     PatternReusingLU<S> lu_;

@@ -69,29 +69,31 @@ template <class S>
 class SymmetricPatternLU {
 public:
     using matrix_type = Eigen::SparseMatrix<S>;  // column-major, as Eigen's SparseLU takes it
+    using row_matrix_type = Eigen::SparseMatrix<S, Eigen::RowMajor, int>;
     using vector_type = Eigen::Matrix<S, Eigen::Dynamic, 1>;
     /// The smallest |pivot| / |largest entry of its column| accepted (see the file comment).
     static constexpr double pivot_threshold = 0.1;
 
     /// Factorises A (square) in the approximate-minimum-degree order of A + A^T; true when every
     /// pivot passed (`factorised`). The ordering and the symbolic analysis are kept while A's
-    /// pattern stays the same.
-    bool compute(const matrix_type& A) {
+    /// pattern stays the same. The factorisation reads A by columns and by rows: `A_rows`, where
+    /// given, is A stored by rows (a caller that built A from its rows saves it a transposition).
+    bool compute(const matrix_type& A, const row_matrix_type* A_rows = nullptr) {
         if (!same_pattern(A)) {
             Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old;
             Eigen::AMDOrdering<int>()(A, new_to_old);  // symmetrises the pattern itself
             analyse(A, std::span<const int>(new_to_old.indices().data(), static_cast<std::size_t>(A.rows())));
         }
-        return factorise(A);
+        return factorise(A, A_rows);
     }
     /// The same in the order given: order[k] is the unknown eliminated k-th (a permutation of
     /// 0 .. n-1, n = A's size; anything else throws shoal::invalid_argument).
-    bool compute(const matrix_type& A, std::span<const int> order) {
+    bool compute(const matrix_type& A, std::span<const int> order, const row_matrix_type* A_rows = nullptr) {
         if (!same_pattern(A) || !std::equal(order.begin(), order.end(), order_.begin(), order_.end())) {
             require_permutation(order, A.rows());
             analyse(A, order);
         }
-        return factorise(A);
+        return factorise(A, A_rows);
     }
     bool factorised() const { return factorised_; }
     /// The elimination order of the last factorisation (see `compute(A, order)`).
@@ -205,11 +207,12 @@ private:
     // Row k of L and column k of U, k = 0, 1, ...: A's row k and column k scattered, then each m
     // of the row's pattern in turn: L(k, m) and U(m, k) are final, and update the entries of row
     // k and column k to the right of and below m (row m of U, column m of L as filled so far).
-    bool factorise(const matrix_type& A) {
+    bool factorise(const matrix_type& A, const row_matrix_type* A_rows) {
         factorised_ = false;
         const auto n = static_cast<std::size_t>(size_);
         fill_.assign(factor_start_.begin(), factor_start_.end() - 1);
-        transpose_ = A.transpose();  // A's rows
+        if (!A_rows) rows_ = A;
+        const row_matrix_type& rows = A_rows ? *A_rows : rows_;
         const S limit = S(1) / static_cast<S>(pivot_threshold);
         auto clear = [&] {  // the dense row and column back to zero after a failure
             std::fill(lower_part_.begin(), lower_part_.end(), S(0));
@@ -224,8 +227,8 @@ private:
                 if (i < kk) upper_part_[static_cast<std::size_t>(i)] = it.value();
                 else if (i == kk) diagonal = it.value();
             }
-            for (typename matrix_type::InnerIterator it(transpose_, old); it; ++it)
-                if (const int j = position_[static_cast<std::size_t>(it.row())]; j < kk) lower_part_[static_cast<std::size_t>(j)] = it.value();
+            for (typename row_matrix_type::InnerIterator it(rows, old); it; ++it)
+                if (const int j = position_[static_cast<std::size_t>(it.col())]; j < kk) lower_part_[static_cast<std::size_t>(j)] = it.value();
             for (int at = row_start_[k]; at < row_start_[k + 1]; ++at) {
                 const auto m = static_cast<std::size_t>(row_pattern_[static_cast<std::size_t>(at)]);
                 const S l_km = lower_part_[m] / pivot_[m], u_mk = upper_part_[m];
@@ -264,7 +267,7 @@ private:
     std::vector<int> factor_index_;             // their rows (L) and columns (U)
     std::vector<S> l_value_, u_value_, pivot_;
     std::vector<S> lower_part_, upper_part_;    // row k of L and column k of U, dense, while they are computed
-    matrix_type transpose_;
+    row_matrix_type rows_;  // A's rows, where the caller gave none
     mutable vector_type work_;
     bool factorised_ = false;
     std::size_t analyses_ = 0;
