@@ -349,6 +349,29 @@ TEST_CASE("row_times: Eigen's row product to round-off for rows of 0 to 13 entri
     CHECK(worst < 1e-15);
 }
 
+// detail::multiply (GMRES's product) is row_times row by row, on 1 thread and on 2 alike: the
+// same bits, whatever the thread count; and Eigen's product to round-off.
+TEST_CASE("multiply: row_times on every row, the same bits for 1 and 2 threads", "[pressure][amg]") {
+    const Matrix A = poisson(80, 6);  // 6,400 unknowns, above parallel_nonzeros
+    REQUIRE(A.nonZeros() > shoal::detail::parallel_nonzeros);
+    const Vector v = Vector::LinSpaced(A.rows(), -1.0, 3.0);
+    const int before = shoal::max_threads();
+    Vector one, two;
+    shoal::set_threads(1);
+    shoal::detail::multiply(A, v, one);
+    shoal::set_threads(2);
+    shoal::detail::multiply(A, v, two);
+    shoal::set_threads(before);
+    bool rows_match = true;
+    for (Eigen::Index i = 0; i < A.rows(); ++i) rows_match = rows_match && one[i] == shoal::detail::row_times(A, i, v);
+    const Vector eigen = A * v;
+    const double difference = (one - eigen).norm() / eigen.norm();
+    std::printf("multiply: |multiply - Eigen| / |Eigen| = %.1e (tol 1e-14); 1 and 2 threads bit for bit: %d\n", difference, static_cast<int>(one == two));
+    CHECK(rows_match);
+    CHECK(one == two);
+    CHECK(difference < 1e-14);
+}
+
 // The whole preconditioner, set up and applied with 1 and with 2 threads, gives the same bits
 // (the set-up's tasks and chunks, the V-cycle's parallel row loops).
 TEST_CASE("SurfaceBlockAMG: the same preconditioned vector, bit for bit, for 1 and 2 threads", "[pressure][amg]") {

@@ -95,6 +95,23 @@ TEST_CASE("SymmetricPatternLU: solves as SparseLU does where no pivot fails the 
     CHECK((x / 1.5 - lu.solve(b)).norm() / x.norm() < 1e-12);
 }
 
+// The matrix's rows handed over (SurfaceBlockAMG builds the block by rows) give the factorisation
+// it makes by transposing the columns itself: the same solution, bit for bit.
+TEST_CASE("SymmetricPatternLU: the rows given give the same factors as the rows it transposes", "[pressure][amg]") {
+    const Sparse A = block_like(30, 8);
+    const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = A;
+    const Vector b = Vector::LinSpaced(A.rows(), -1.0, 2.0);
+    shoal::SymmetricPatternLU<double> own, given;
+    REQUIRE(own.compute(A));
+    REQUIRE(given.compute(A, &rows));
+    const Vector x = own.solve(b);
+    CHECK(x == given.solve(b));
+    CHECK((b - A * x).norm() / b.norm() < 1e-12);
+    shoal::PatternReusingLU<double> reusing;
+    REQUIRE(reusing.compute(A, own.ordering(), &rows));
+    CHECK(x == reusing.solve(b));
+}
+
 // 2 x 2 blocks [[d, 1], [1, d]] on the diagonal: whichever of a pair comes first, its multiplier
 // is 1 / d. With d = 0.2 (5 <= 1 / pivot_threshold) the diagonal pivots pass; with d = 0.01
 // (100) threshold pivoting would swap rows, so the LU without pivoting refuses, and
