@@ -232,10 +232,13 @@ public:
         auto v_old = p[field::velocity_old];
         resize_scratch(n);
         classify(p);
-        for (std::size_t i = 0; i < n; ++i) {
+        // The per-particle updates of the step go on all threads too: each particle's data then
+        // stays with the thread that sweeps it in the pair loops (serial, these loops took 1.5 %
+        // of the 2-thread step, 60 % more than on one thread; docs/benchmarks.md, session 31).
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             x_old[i] = x[i];
             v_old[i] = v[i];
-        }
+        });
 
         // Steps 1 and 2: V* = V + g dt, V** = V* + dt (1/rho) div tau. The stress is taken from
         // V(t), fluid and wall ghost velocities (no-slip) alike, not from V*: the step's g dt is
@@ -252,14 +255,16 @@ public:
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho_force_), walls_);
         if constexpr (!Laplacian::consistent) wall_density_part(p, wall_part_);
         if constexpr (!Viscous::implicit) viscous_step(p, S_dt);
-        for (std::size_t i = 0; i < n; ++i)
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i]) v[i] += S_dt * options_.sph.gravity;
+        });
         if constexpr (Viscous::implicit) viscous_step(p, S_dt);
 
         // Step 3: move with V**, rho* by summation, free surface, PPE, pressure correction.
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/1);
-        for (std::size_t i = 0; i < n; ++i)
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
+        });
         move_boundaries(x, x_old, state.time, dt_in);
         hood_.update(x, options_.keep_neighbour_pairs);  // the rest of the step sweeps r* a dozen times
         density(m, rho);
@@ -278,8 +283,9 @@ public:
         solve_pressure(p, S_dt, state.step + 1, state.time);
         last_solve_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressure_start).count();
         pressure_gradient(m, P, accel_);
-        for (std::size_t i = 0; i < n; ++i)
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i]) v[i] -= S_dt * accel_[i];
+        });
         // A fluid particle that has come too close to a wall particle (at r*), or with pair
         // collisions to another fluid particle, loses its approach velocity before the position
         // update (WallContact policy).
@@ -288,8 +294,9 @@ public:
                                                               std::span<const Scalar>(p[field::mass]));
 
         // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)).
-        for (std::size_t i = 0; i < n; ++i)
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * S_dt * (v[i] + v_old[i])));
+        });
         if constexpr (Shifting::enabled)
             if (options_.shifting.active()) shift_particles(p, S_dt);
         set_moving_boundary_kinematics(state.time, dt_in, v, /*stage=*/2);
@@ -367,12 +374,12 @@ private:
     // rho_force_: rho for fluid, rho0 for walls; and the inverse of the density measure of the
     // pair weights above and its square (one phase rho, several sigma = rho / rho0).
     void set_force_density(std::span<const Scalar> rho) {
-        for (std::size_t i = 0; i < rho.size(); ++i) {
+        Neighbourhood_t::parallel_for(rho.size(), [&](std::size_t i) {
             rho_force_[i] = is_fluid_[i] ? rho[i] : rho0_[i];
             const Scalar inverse = multiphase ? rho0_[i] / rho_force_[i] : Scalar(1) / rho_force_[i];
             inverse_density_[i] = inverse;
             inverse_density_squared_[i] = inverse * inverse;
-        }
+        });
     }
 
     void resize_scratch(std::size_t n) {
@@ -399,10 +406,10 @@ private:
         const auto kind = p[field::kind];
         const auto phase = p[field::phase];
         const auto table = phases();
-        for (std::size_t i = 0; i < p.size(); ++i) {
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             is_fluid_[i] = kind[i] == ParticleKind::fluid;
             rho0_[i] = static_cast<Scalar>(is_fluid_[i] ? table.rho0(phase[i]) : options_.sph.rho0);
-        }
+        });
     }
 
     // Stage 0: walls at u(t) for the viscous step; 1: u(t + dt/2) while moving; 2: u(t + dt) at the end.
@@ -476,8 +483,9 @@ private:
         const auto rho = p[field::density];
         if constexpr (FreeSurface::needs_position_divergence)
             hood_.position_divergence(p[field::mass], std::span<const Scalar>(rho_force_), std::span<Scalar>(divergence_));
-        for (std::size_t i = 0; i < p.size(); ++i)
+        Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             surface[i] = is_fluid_[i] && options_.free_surface.template is_surface<Dim>(rho[i] / rho0_[i], divergence_[i]);
+        });
     }
 
     // `step` and `time` (the step's number and start) only name the failure in the message.

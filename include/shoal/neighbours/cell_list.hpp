@@ -215,10 +215,10 @@ private:
         for (int k = 0; k < Dim; ++k) ncells *= static_cast<std::size_t>(ncell_[k]);
         cell_start_.assign(ncells + 1, 0);
         particle_cell_.resize(n);
-        for (index_type i = 0; i < n; ++i) {
-            particle_cell_[i] = cell_of(x[i]);
-            ++cell_start_[particle_cell_[i] + 1];
-        }
+        const auto count = static_cast<std::ptrdiff_t>(n);
+        SHOAL_OMP(parallel for schedule(static))
+        for (std::ptrdiff_t i = 0; i < count; ++i) particle_cell_[static_cast<std::size_t>(i)] = cell_of(x[static_cast<std::size_t>(i)]);
+        for (index_type i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
         std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
         ids_.resize(n);
         slot_of_.resize(n);
