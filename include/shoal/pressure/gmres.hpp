@@ -28,7 +28,10 @@ namespace detail {
 /// w = A v: `detail::multiply` for a row-major Eigen sparse matrix, Eigen's product otherwise.
 template <class Matrix, class Vector>
 void apply_matrix(const Matrix& A, const Vector& v, Vector& w) {
-    if constexpr (requires { A.innerIndexPtr(); } && Matrix::IsRowMajor)
+    if constexpr (requires {
+                      A.innerIndexPtr();
+                      requires bool(Matrix::IsRowMajor);
+                  })
         multiply(A, v, w);
     else
         w.noalias() = A * v;
