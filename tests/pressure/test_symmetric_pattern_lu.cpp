@@ -110,6 +110,8 @@ TEST_CASE("SymmetricPatternLU: the rows given give the same factors as the rows 
     shoal::PatternReusingLU<double> reusing;
     REQUIRE(reusing.compute(A, own.ordering(), &rows));
     CHECK(x == reusing.solve(b));
+    const Eigen::SparseMatrix<double, Eigen::RowMajor, int> other = block_like(20, 8);
+    CHECK_THROWS_AS(given.compute(A, &other), shoal::invalid_argument);  // rows of another matrix
 }
 
 // 2 x 2 blocks [[d, 1], [1, d]] on the diagonal: whichever of a pair comes first, its multiplier

@@ -79,6 +79,7 @@ public:
     /// pattern stays the same. The factorisation reads A by columns and by rows: `A_rows`, where
     /// given, is A stored by rows (a caller that built A from its rows saves it a transposition).
     bool compute(const matrix_type& A, const row_matrix_type* A_rows = nullptr) {
+        require_same_size(A, A_rows);
         if (!same_pattern(A)) {
             Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old;
             Eigen::AMDOrdering<int>()(A, new_to_old);  // symmetrises the pattern itself
@@ -89,6 +90,7 @@ public:
     /// The same in the order given: order[k] is the unknown eliminated k-th (a permutation of
     /// 0 .. n-1, n = A's size; anything else throws shoal::invalid_argument).
     bool compute(const matrix_type& A, std::span<const int> order, const row_matrix_type* A_rows = nullptr) {
+        require_same_size(A, A_rows);
         if (!same_pattern(A) || !std::equal(order.begin(), order.end(), order_.begin(), order_.end())) {
             require_permutation(order, A.rows());
             analyse(A, order);
@@ -134,6 +136,11 @@ private:
                 throw_invalid("order (an entry)", k, "each of 0 .. " + std::to_string(n - 1) + " once");
             seen[static_cast<std::size_t>(k)] = 1;
         }
+    }
+    static void require_same_size(const matrix_type& A, const row_matrix_type* A_rows) {
+        if (A_rows && (A_rows->rows() != A.rows() || A_rows->cols() != A.cols() || A_rows->nonZeros() != A.nonZeros()))
+            throw_invalid("A_rows (its size)", std::to_string(A_rows->rows()) + " x " + std::to_string(A_rows->cols()) + ", " + std::to_string(A_rows->nonZeros()) + " non-zeros",
+                          "A's: " + std::to_string(A.rows()) + " x " + std::to_string(A.cols()) + ", " + std::to_string(A.nonZeros()) + " non-zeros");
     }
     bool same_pattern(const matrix_type& A) const { return pattern_.matches(A); }
 
