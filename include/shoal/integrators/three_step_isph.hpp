@@ -232,9 +232,10 @@ public:
         auto v_old = p[field::velocity_old];
         resize_scratch(n);
         classify(p);
-        // The per-particle updates of the step go on all threads too: each particle's data then
-        // stays with the thread that sweeps it in the pair loops (serial, these loops took 1.5 %
-        // of the 2-thread step, 60 % more than on one thread; docs/benchmarks.md, session 31).
+        // The per-particle updates of the step go on all threads too, so that each particle's
+        // data stay with the thread that sweeps them in the pair loops (serial, these loops took
+        // 1.5 % of the main thread's time on 2 threads, and 60 % more time than on one thread;
+        // docs/benchmarks.md, session 31).
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             x_old[i] = x[i];
             v_old[i] = v[i];
