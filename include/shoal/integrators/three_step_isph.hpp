@@ -792,23 +792,22 @@ private:
     // docs/benchmarks.md, session 30).
     void build_gradient_rows(std::span<const Scalar> m) {
         const std::size_t n = unknown_of_.size();
-        gradient_row_start_.assign(n + 1, 0);
-        std::vector<std::size_t>& count = gradient_row_count_;
-        count.assign(n, 0);
+        auto& start = gradient_row_start_;  // row i's length in start[i + 1] first, then the row starts
+        start.assign(n + 1, 0);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             if (!is_fluid_[i]) return;
             bool needed = consistent_rows_[i] != 0;
             if (!needed)
                 hood_.for_each_neighbour_r2(i, [&](std::size_t j, const vec_type&, Scalar) { needed = needed || consistent_rows_[j] != 0; });
             if (!needed) return;
-            hood_.for_each_neighbour_r2(i, [&](std::size_t k, const vec_type&, Scalar) { count[i] += unknown_of_[k] >= 0; });
+            hood_.for_each_neighbour_r2(i, [&](std::size_t k, const vec_type&, Scalar) { start[i + 1] += unknown_of_[k] >= 0; });
         });
-        for (std::size_t i = 0; i < n; ++i) gradient_row_start_[i + 1] = gradient_row_start_[i] + count[i];
-        gradient_column_.resize(gradient_row_start_[n]);
-        gradient_coefficient_.resize(gradient_row_start_[n]);
+        for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+        gradient_column_.resize(start[n]);
+        gradient_coefficient_.resize(start[n]);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
-            if (count[i] == 0) return;
-            std::size_t at = gradient_row_start_[i];
+            if (start[i] == start[i + 1]) return;
+            std::size_t at = start[i];
             hood_.for_each_neighbour_gradient(i, [&](std::size_t k, const vec_type&, const vec_type& g) {
                 if (unknown_of_[k] < 0) return;
                 gradient_column_[at] = static_cast<std::uint32_t>(k);
@@ -900,7 +899,7 @@ private:
     std::vector<Scalar> rho_force_, rho0_, divergence_, wall_part_, wall_part_now_, wall_row_scale_;
     std::vector<Scalar> inverse_density_, inverse_density_squared_;  // see set_force_density
     // The gradient rows of build_gradient_rows: particle i's are [start[i], start[i + 1]).
-    std::vector<std::size_t> gradient_row_start_, gradient_row_count_;
+    std::vector<std::size_t> gradient_row_start_;
     std::vector<std::uint32_t> gradient_column_;
     std::vector<vec_type> gradient_coefficient_;
     std::vector<vec_type> accel_, viscous_velocity_, grad_self_, div_self_;

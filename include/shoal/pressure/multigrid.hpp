@@ -951,7 +951,7 @@ private:
     }
 
     matrix_type A_;  // a copy: a reused preconditioner must not point at a matrix gone out of scope
-    matrix_type block_rows_;  // the block's rows, kept for the LU (see block_matrix)
+    matrix_type block_rows_;  // the block's rows for the LU's factorisation (see block_matrix); storage kept between set-ups
     mutable vector_type local_, correction_, residual_;  // solve's storage
     AggregationAMG<S> amg_;
     PatternReusingLU<S> lu_;
