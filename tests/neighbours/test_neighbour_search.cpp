@@ -241,3 +241,34 @@ TEST_CASE("update after motion and reordering along the space-filling curve keep
     fresh.build(particles[shoal::field::position], 0.6);
     CHECK(neighbour_lists<3, double>(cells) == neighbour_lists<3, double>(fresh));
 }
+
+// One cell list updated through point sets of other extents on open axes, and rebuilt with
+// another radius: its grid changes shape, and the stencil table it keeps for the grid with it.
+// After every update it must find the oracle's neighbours, as a fresh search does.
+TEST_CASE("one cell list through grids of changing shape matches all-pairs after every update", "[neighbours]") {
+    std::mt19937 rng(99);
+    auto random_set = [&](double extent_x, double extent_y, int n) {
+        std::uniform_real_distribution<double> ux(0.0, extent_x), uy(0.0, extent_y);
+        Points<2, double> x(static_cast<std::size_t>(n));
+        for (auto& p : x) p = {ux(rng), uy(rng)};
+        return x;
+    };
+    shoal::CellList<2> cells;
+    shoal::AllPairs<2> oracle;
+    const std::vector<std::tuple<double, double, double>> stages = {
+        {4.0, 4.0, 0.5}, {4.0, 4.0, 0.5}, {9.0, 2.0, 0.5}, {2.0, 9.0, 0.5}, {2.0, 9.0, 1.1}, {4.0, 4.0, 0.3}};
+    bool first = true;
+    std::size_t stage = 0;
+    for (const auto& [extent_x, extent_y, radius] : stages) {
+        INFO("stage " << stage++ << ": extent " << extent_x << " x " << extent_y << ", radius " << radius);
+        const auto x = random_set(extent_x, extent_y, 400);
+        if (first || radius != cells.radius())
+            cells.build(x, radius);
+        else
+            cells.update(x);
+        first = false;
+        oracle.build(x, radius);
+        REQUIRE(neighbour_lists<2, double>(cells) == neighbour_lists<2, double>(oracle));
+        CHECK(pair_list<2, double>(cells) == pair_list<2, double>(oracle));
+    }
+}

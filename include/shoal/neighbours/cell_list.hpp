@@ -208,11 +208,26 @@ private:
         return ijk;
     }
 
+    // Each cell's stencil as runs of cells (`for_each_stencil_run`), built again only when the
+    // grid's shape changes: the scans then read a cell's 3 (2D) or 9 (3D) runs instead of
+    // working out its neighbour coordinates (two integer divisions per axis) for every particle.
+    void stencil_runs(std::size_t ncells) {
+        if (run_start_.size() == ncells + 1 && stencil_shape_ == ncell_) return;
+        stencil_shape_ = ncell_;
+        run_start_.assign(ncells + 1, 0);
+        runs_.clear();
+        for (std::size_t c = 0; c < ncells; ++c) {
+            for_each_stencil_run(static_cast<index_type>(c), [&](index_type first, index_type last) { runs_.push_back({first, last}); });
+            run_start_[c + 1] = static_cast<index_type>(runs_.size());
+        }
+    }
+
     // Counting sort by cell; within a cell, ids stay ascending (deterministic order).
     void bin(std::span<const vec_type> x) {
         const auto n = static_cast<index_type>(x.size());
         std::size_t ncells = 1;
         for (int k = 0; k < Dim; ++k) ncells *= static_cast<std::size_t>(ncell_[k]);
+        stencil_runs(ncells);
         cell_start_.assign(ncells + 1, 0);
         particle_cell_.resize(n);
         const auto count = static_cast<std::ptrdiff_t>(n);
@@ -252,9 +267,18 @@ private:
     }
 
     // Calls visit(begin, end) for the slot ranges of all cells in the stencil of cell `c`;
-    // consecutive x cells are merged into one range.
+    // consecutive x cells are merged into one range. The runs of cells come from the table that
+    // `bin` keeps for the grid's shape (see `stencil_runs_`).
     template <class Visit>
     void for_each_stencil_range(index_type c, Visit&& visit) const {
+        for (index_type k = run_start_[c]; k < run_start_[c + 1]; ++k)
+            visit(cell_start_[runs_[k].first], cell_start_[runs_[k].last + 1]);
+    }
+
+    // Calls visit(first, last) for the runs of consecutive x cells (cell indices, inclusive) in
+    // the stencil of cell `c`, in the order the scans visit them.
+    template <class Visit>
+    void for_each_stencil_run(index_type c, Visit&& visit) const {
         const std::array<int, Dim> ijk = coords_of(c);
         std::array<std::array<int, 3>, Dim> nb{};
         std::array<int, Dim> count{};
@@ -270,8 +294,7 @@ private:
         }
         auto visit_row = [&](index_type row_base) {
             for (int r = 0; r < nruns; ++r)
-                visit(cell_start_[row_base + static_cast<index_type>(runs[r][0])],
-                      cell_start_[row_base + static_cast<index_type>(runs[r][1]) + 1]);
+                visit(row_base + static_cast<index_type>(runs[r][0]), row_base + static_cast<index_type>(runs[r][1]));
         };
         const auto nx = static_cast<index_type>(ncell_[0]);
         if constexpr (Dim == 1) {
@@ -320,6 +343,13 @@ private:
     vec_type origin_ = vec_type::Zero(), cell_size_ = vec_type::Ones(), inv_cell_ = vec_type::Ones();
     std::array<int, Dim> ncell_{};
     std::vector<index_type> cell_start_, ids_, slot_of_, slot_cell_, particle_cell_, fill_;
+    // The stencil table (stencil_runs): cell c's runs are runs_[run_start_[c] .. run_start_[c + 1]).
+    struct CellRun {
+        index_type first, last;  // consecutive x cells first..last
+    };
+    std::vector<index_type> run_start_;
+    std::vector<CellRun> runs_;
+    std::array<int, Dim> stencil_shape_{};  // the ncell_ the table was built for
     std::vector<vec_type> sorted_x_;
 };
 
