@@ -96,25 +96,35 @@ struct Domain {
         return x;
     }
 
+    /// \brief The axis along which `x` lies outside the closed/periodic bounds (and the outflow
+    /// bounds, unless `outflow` accepts positions beyond them); Dim where a coordinate is not
+    /// finite; -1 where `check_positions` accepts it.
+    [[nodiscard]] int position_fault(const Vec<Scalar, Dim>& x, OutflowPositions outflow = OutflowPositions::refuse) const {
+        if (!x.allFinite()) return Dim;
+        const bool bound_outflow = outflow == OutflowPositions::refuse;
+        for (int k = 0; k < Dim; ++k) {
+            const bool bounded = boundary[k] == Boundary::closed || (bound_outflow && boundary[k] == Boundary::outflow);
+            const bool outside = (bounded && (x[k] < lo[k] || x[k] > hi[k])) ||
+                                 (boundary[k] == Boundary::periodic && (x[k] < lo[k] || x[k] >= hi[k]));
+            if (outside) return k;
+        }
+        return -1;
+    }
+
     /// \brief Throws unless every position is finite and inside the closed/periodic bounds (and
     /// the outflow bounds, unless `outflow` accepts positions beyond them).
     /// The message names the particle index and its position.
     void check_positions(std::span<const Vec<Scalar, Dim>> x, OutflowPositions outflow = OutflowPositions::refuse) const {
-        const bool bound_outflow = outflow == OutflowPositions::refuse;
         for (std::size_t i = 0; i < x.size(); ++i) {
-            if (!x[i].allFinite())
+            const int k = position_fault(x[i], outflow);
+            if (k < 0) continue;
+            if (k == Dim)
                 throw invalid_argument("shoal: particle " + std::to_string(i) + " has a non-finite position " +
                                        format(x[i]) + "; valid range: finite coordinates");
-            for (int k = 0; k < Dim; ++k) {
-                const bool bounded = boundary[k] == Boundary::closed || (bound_outflow && boundary[k] == Boundary::outflow);
-                const bool outside = (bounded && (x[i][k] < lo[k] || x[i][k] > hi[k])) ||
-                                     (boundary[k] == Boundary::periodic && (x[i][k] < lo[k] || x[i][k] >= hi[k]));
-                if (outside)
-                    throw out_of_domain("shoal: particle " + std::to_string(i) + " at " + format(x[i]) +
-                                        " is outside the domain along axis " + std::to_string(k) + "; valid range: [" +
-                                        detail::to_text(lo[k]) + ", " +
-                                        detail::to_text(hi[k]) + (boundary[k] == Boundary::periodic ? ")" : "]"));
-            }
+            throw out_of_domain("shoal: particle " + std::to_string(i) + " at " + format(x[i]) +
+                                " is outside the domain along axis " + std::to_string(k) + "; valid range: [" +
+                                detail::to_text(lo[k]) + ", " +
+                                detail::to_text(hi[k]) + (boundary[k] == Boundary::periodic ? ")" : "]"));
         }
     }
 

@@ -594,7 +594,8 @@ private:
         });
         vector_x b, x;
         for (int round = 0;; ++round) {
-            particle_of_.clear();
+            particle_of_.resize(n);
+            std::size_t unknowns = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 // Morris: P = 0 (Dirichlet) on the flagged surface. Consistent: every fluid
                 // particle but a splash droplet's is an unknown; the empty side of a truncated
@@ -602,10 +603,12 @@ private:
                 // shifting and output.
                 const bool dirichlet = Laplacian::consistent ? droplet_[i] != 0 : surface[i] != 0;
                 const bool unknown = is_fluid_[i] ? !dirichlet : (walls_.weight_sum[i] > Scalar(0) && !wall_released_[i]);
-                unknown_of_[i] = unknown ? static_cast<std::ptrdiff_t>(particle_of_.size()) : -1;
-                if (unknown) particle_of_.push_back(i);
+                unknown_of_[i] = unknown ? static_cast<std::ptrdiff_t>(unknowns) : -1;
+                particle_of_[unknowns] = i;  // (written always, kept where unknowns advances: no call per particle)
+                unknowns += unknown;
             }
-            const std::size_t nu = particle_of_.size();
+            particle_of_.resize(unknowns);
+            const std::size_t nu = unknowns;
             // Without a free surface (a periodic channel, a full closed box) pressure is defined
             // up to a constant: the first fluid unknown is then pinned at P = 0.
             bool anchored = false;
@@ -619,13 +622,13 @@ private:
             if (anchored) pinned = nu;
             b.resize(static_cast<Eigen::Index>(nu));
             x.resize(static_cast<Eigen::Index>(nu));
-            for (std::size_t k = 0; k < nu; ++k) {
+            Neighbourhood_t::parallel_for(nu, [&](std::size_t k) {
                 const std::size_t i = particle_of_[k];
                 b[static_cast<Eigen::Index>(k)] = k == pinned ? Scalar(0)
                                                   : is_fluid_[i] ? -options_.source(rho_force_[i], rho0_[i], divergence_[i], dt)
                                                                  : wall_row_scale_[i] * walls_.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
-            }
+            });
             // Pinned (closed) systems: the Neumann problem has a solution only if the fluid's
             // source integrates to zero; a uniform compression (masses that do not match the
             // kernel's lattice sum, e.g. Wendland C2 at h/dx = 1.3: rho* = 1.0105 rho0) cannot
@@ -671,7 +674,7 @@ private:
             continuity_.clear();
             if (previous_unknown_of_.size() == n && (round > 0 || (step - 1) % restart_alignment() != 0)) {
                 continuity_.resize(nu);
-                for (std::size_t k = 0; k < nu; ++k) continuity_[k] = static_cast<int>(previous_unknown_of_[particle_of_[k]]);
+                Neighbourhood_t::parallel_for(nu, [&](std::size_t k) { continuity_[k] = static_cast<int>(previous_unknown_of_[particle_of_[k]]); });
             }
             if constexpr (requires { options_.pressure.template solve<ppe_scalar>(nu, row, b, x, std::span<const int>(continuity_)); })
                 last_solve_ = options_.pressure.template solve<ppe_scalar>(nu, row, b, x, std::span<const int>(continuity_));
@@ -700,10 +703,11 @@ private:
                 }
             }
             if (!released || round == 3) break;
-            for (std::size_t k = 0; k < nu; ++k) P[particle_of_[k]] = static_cast<Scalar>(x[static_cast<Eigen::Index>(k)]);
+            Neighbourhood_t::parallel_for(nu, [&](std::size_t k) { P[particle_of_[k]] = static_cast<Scalar>(x[static_cast<Eigen::Index>(k)]); });
         }
-        for (std::size_t i = 0; i < n; ++i)
+        Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
             P[i] = unknown_of_[i] >= 0 ? static_cast<Scalar>(x[static_cast<Eigen::Index>(unknown_of_[i])]) : Scalar(0);
+        });
     }
 
     // ConsistentLaplacian::droplet_size: a cluster of fluid particles closed under the kernel

@@ -59,8 +59,12 @@ public:
     void update(std::span<const vec_type> x) {
         if (x.size() >= std::numeric_limits<index_type>::max())
             throw_invalid("particle count", x.size(), "< 2^32 - 1");
-        domain_.check_positions(x, OutflowPositions::accept);
-        setup_grid(x);
+        // One sweep on all threads checks every position and finds the extent of the open axes
+        // (serial, the two took most of a 0.2 ms update on the dam break at a/dx = 100). Where a
+        // position is refused, the serial check names the first one.
+        std::array<Scalar, Dim> lo{}, hi{};
+        if (!sweep_positions(x, lo, hi)) domain_.check_positions(x, OutflowPositions::accept);
+        setup_grid(x.size(), lo, hi);
         bin(x);
     }
 
@@ -151,23 +155,46 @@ private:
         }
     }
 
-    // Cells are numbered with x fastest: c = ix + nx * (iy + ny * iz).
-    void setup_grid(std::span<const vec_type> x) {
+    // Whether the domain accepts every position (outflow positions beyond the bounds included),
+    // and the positions' least and greatest coordinates (0 for no particles): minima and maxima
+    // do not depend on the order they are taken in, so the extent does not depend on the threads.
+    bool sweep_positions(std::span<const vec_type> x, std::array<Scalar, Dim>& lo, std::array<Scalar, Dim>& hi) const {
+        Scalar mn[Dim], mx[Dim];
+        for (int k = 0; k < Dim; ++k) {
+            mn[k] = std::numeric_limits<Scalar>::infinity();
+            mx[k] = -std::numeric_limits<Scalar>::infinity();
+        }
+        bool accepted = true;
+        const auto count = static_cast<std::ptrdiff_t>(x.size());
+        SHOAL_OMP(parallel for schedule(static) reduction(min : mn[:Dim]) reduction(max : mx[:Dim]) reduction(&& : accepted))
+        for (std::ptrdiff_t i = 0; i < count; ++i) {
+            const vec_type& p = x[static_cast<std::size_t>(i)];
+            accepted = accepted && domain_.position_fault(p, OutflowPositions::accept) < 0;
+            for (int k = 0; k < Dim; ++k) {
+                mn[k] = std::min(mn[k], p[k]);
+                mx[k] = std::max(mx[k], p[k]);
+            }
+        }
+        for (int k = 0; k < Dim; ++k) {
+            lo[k] = x.empty() ? Scalar(0) : mn[k];
+            hi[k] = x.empty() ? Scalar(0) : mx[k];
+        }
+        return accepted;
+    }
+
+    // Cells are numbered with x fastest: c = ix + nx * (iy + ny * iz). lo, hi: the positions'
+    // extent (sweep_positions), which sizes the open axes.
+    void setup_grid(std::size_t particles, const std::array<Scalar, Dim>& x_lo, const std::array<Scalar, Dim>& x_hi) {
         // A margin above the radius keeps every pair within reach despite rounding in the binning.
         const Scalar margin = Scalar(1) + Scalar(64) * std::numeric_limits<Scalar>::epsilon();
         vec_type lo = domain_.lo, extent = domain_.hi - domain_.lo;
         for (int k = 0; k < Dim; ++k) {
             if (domain_.boundary[k] != Boundary::open) continue;
-            Scalar mn = Scalar(0), mx = Scalar(0);
-            if (!x.empty()) {
-                mn = mx = x[0][k];
-                for (const auto& p : x) mn = std::min(mn, p[k]), mx = std::max(mx, p[k]);
-            }
-            lo[k] = mn;
-            extent[k] = mx - mn;
+            lo[k] = x_lo[k];
+            extent[k] = x_hi[k] - x_lo[k];
         }
         // Cap the cell count near the particle count: coarser cells stay correct, only slower.
-        const double max_cells = std::max<double>(4096.0, 4.0 * static_cast<double>(x.size()));
+        const double max_cells = std::max<double>(4096.0, 4.0 * static_cast<double>(particles));
         Scalar cell = radius_ * margin;
         for (;;) {
             double total = 1.0;

@@ -283,7 +283,9 @@ private:
             report.iterations = static_cast<int>(iterations);
         }
         const S bnorm = b.norm();
-        const Eigen::Matrix<S, Eigen::Dynamic, 1> r = b - A * x;
+        Eigen::Matrix<S, Eigen::Dynamic, 1> r;
+        detail::multiply(A, x, r);  // on all threads (Eigen's product here took 0.14 ms of each dam-break PPE solve, serial)
+        r = b - r;
         report.residual = bnorm > S(0) ? static_cast<double>(r.norm() / bnorm) : 0.0;
         report.converged = report.residual <= 10 * tolerance && x.allFinite();
         report.worst_unknown = report.converged ? -1 : worst_entry(r);
