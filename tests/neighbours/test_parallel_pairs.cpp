@@ -105,3 +105,31 @@ TEST_CASE("parallel pair visit in 2D: the pairs of for_each_pair and no particle
 TEST_CASE("parallel pair visit in 3D: the pairs of for_each_pair and no particle shared and the same order on 1 and 2 threads", "[neighbours]") {
     check_parallel_pairs<3>();
 }
+
+// The binning's counting sort runs on all threads from 4,096 particles: each thread places its
+// block of particles after the blocks before it. The slots must be those of one thread (where
+// one block is the serial counting sort, ids ascending within each cell), in every domain kind.
+TEST_CASE("cell binning on 1 and 2 threads gives the same slots", "[neighbours]") {
+    std::mt19937 rng(2027);
+    std::uniform_real_distribution<double> u(0.0, box);
+    std::vector<shoal::Vec<double, 2>> x(20000);
+    for (auto& p : x) p = {u(rng), 0.999 * u(rng)};
+    const int previous = shoal::max_threads();
+    for (const auto& [name, domain] : domains<2>()) {
+        INFO("domain " << name);
+        std::vector<std::vector<std::uint32_t>> slots;
+        for (const int threads : {1, 2}) {
+            shoal::set_threads(threads);
+            shoal::CellList<2> cells(domain);
+            cells.build(x, 0.1);
+            cells.update(x);  // the second binning reuses the grid's storage
+            const auto ids = cells.sorted_ids();
+            slots.emplace_back(ids.begin(), ids.end());
+        }
+        CHECK(slots[0] == slots[1]);
+        std::vector<std::uint32_t> sorted = slots[0];
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t k = 0; k < sorted.size(); ++k) REQUIRE(sorted[k] == k);  // a permutation of the particles
+    }
+    shoal::set_threads(previous);
+}

@@ -35,6 +35,24 @@ inline int max_threads() {
 #endif
 }
 
+/// \brief The calling thread's number in its parallel region (0 outside one, and without OpenMP).
+inline int thread_index() {
+#if defined(_OPENMP)
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
+/// \brief The number of threads in the calling thread's parallel region (1 outside one, and without OpenMP).
+inline int thread_count() {
+#if defined(_OPENMP)
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
 /// \brief Sets the number of threads for later parallel regions (no effect without OpenMP).
 inline void set_threads(int threads) {
     if (threads < 1) throw_invalid("threads", threads, "integer >= 1");

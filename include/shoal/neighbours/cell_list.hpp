@@ -249,33 +249,66 @@ private:
         }
     }
 
-    // Counting sort by cell; within a cell, ids stay ascending (deterministic order).
+    // Counting sort by cell; within a cell, ids stay ascending (deterministic order). On all
+    // threads: each takes a block of particles in order, counts them per cell, and places them
+    // after the blocks before its own, so the slots are the same for any thread count. (Serial,
+    // the counting and placing took 1.4 % of the main thread's time in the dam break's ISPH step.)
     void bin(std::span<const vec_type> x) {
         const auto n = static_cast<index_type>(x.size());
         std::size_t ncells = 1;
         for (int k = 0; k < Dim; ++k) ncells *= static_cast<std::size_t>(ncell_[k]);
         stencil_runs(ncells);
-        cell_start_.assign(ncells + 1, 0);
+        cell_start_.resize(ncells + 1);
         particle_cell_.resize(n);
-        const auto count = static_cast<std::ptrdiff_t>(n);
-        SHOAL_OMP(parallel for schedule(static))
-        for (std::ptrdiff_t i = 0; i < count; ++i) particle_cell_[static_cast<std::size_t>(i)] = cell_of(x[static_cast<std::size_t>(i)]);
-        for (index_type i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
-        std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
         ids_.resize(n);
         slot_of_.resize(n);
         slot_cell_.resize(n);
         sorted_x_.resize(n);
-        fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-        for (index_type i = 0; i < n; ++i) {
-            const index_type c = particle_cell_[i];
-            const index_type s = fill_[c]++;
-            ids_[s] = i;
-            slot_of_[i] = s;
-            slot_cell_[s] = c;
-            sorted_x_[s] = x[i];
+        const int threads = n >= parallel_bin_particles ? std::max(1, max_threads()) : 1;
+        fill_.assign(static_cast<std::size_t>(threads) * ncells, 0);  // per block: its count, then its next slot, per cell
+        SHOAL_OMP(parallel num_threads(threads))
+        {
+            const auto block = static_cast<index_type>(thread_index()), blocks = static_cast<index_type>(thread_count());
+            const index_type begin = static_cast<index_type>(std::uint64_t{n} * block / blocks);
+            const index_type end = static_cast<index_type>(std::uint64_t{n} * (block + 1) / blocks);
+            index_type* next = fill_.data() + std::size_t{block} * ncells;
+            for (index_type i = begin; i < end; ++i) {
+                const index_type c = cell_of(x[i]);
+                particle_cell_[i] = c;
+                ++next[c];
+            }
+            SHOAL_OMP(barrier)
+            SHOAL_OMP(single)
+            {
+                index_type slot = 0;
+                for (std::size_t c = 0; c < ncells; ++c) {
+                    cell_start_[c] = slot;
+                    for (index_type b = 0; b < blocks; ++b) {
+                        index_type& at = fill_[std::size_t{b} * ncells + c];
+                        const index_type count = at;
+                        at = slot;
+                        slot += count;
+                    }
+                }
+                cell_start_[ncells] = slot;
+            }
+            index_type* const ids = ids_.data();
+            index_type* const slot_of = slot_of_.data();
+            index_type* const slot_cell = slot_cell_.data();
+            vec_type* const sorted_x = sorted_x_.data();
+            const index_type* const cell = particle_cell_.data();
+            for (index_type i = begin; i < end; ++i) {
+                const index_type c = cell[i];
+                const index_type s = next[c]++;
+                ids[s] = i;
+                slot_of[i] = s;
+                slot_cell[s] = c;
+                sorted_x[s] = x[i];
+            }
         }
     }
+    // Fewer particles are binned on one thread.
+    static constexpr index_type parallel_bin_particles = 4096;
 
     // Distinct neighbour coordinates of `c` along `axis`, ascending; returns how many (1..3).
     [[nodiscard]] int axis_neighbours(int axis, int c, std::array<int, 3>& out) const {
