@@ -88,3 +88,57 @@ void check_kept_pairs() {
 
 TEST_CASE("kept neighbour pairs give the search's visits bit for bit in 2D", "[neighbours]") { check_kept_pairs<2>(); }
 TEST_CASE("kept neighbour pairs give the search's visits bit for bit in 3D", "[neighbours]") { check_kept_pairs<3>(); }
+
+// update_with_density keeps the pairs as update(x, true) does and sums, in the same sweep, the
+// density summation_density and number_density give afterwards, bit for bit; also where the
+// particles have packed closer and their pairs overflow their room (the second sweep's pairs).
+template <int Dim>
+void check_density_in_the_sweep() {
+    using V = shoal::Vec<double, Dim>;
+    using Form = typename Hood<Dim>::DensityForm;
+    const double dx = 0.1;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.3 * dx, 0.3 * dx), mass_of(0.5, 1.5);
+    const int across = Dim == 2 ? 20 : 8;
+    const int total = Dim == 2 ? across * across : across * across * across;
+    std::vector<V> x;
+    std::vector<double> m;
+    for (int k = 0; k < total; ++k) {
+        V p;
+        int rest = k;
+        for (int a = 0; a < Dim; ++a, rest /= across) p[a] = (rest % across + 0.5) * dx + jitter(rng);
+        x.push_back(p);
+        m.push_back(mass_of(rng));
+    }
+    const shoal::Domain<Dim, double> domain{};
+    for (const Form form : {Form::summation, Form::number}) {
+        INFO("form " << (form == Form::number ? "number" : "summation"));
+        Hood<Dim> reference(1.3 * dx, domain), fused(1.3 * dx, domain);
+        std::vector<V> y = x;
+        for (int round = 0; round < 3; ++round) {
+            std::vector<double> expected(y.size()), found(y.size());
+            reference.update(y, /*keep_pairs=*/true);
+            if (form == Form::number)
+                reference.number_density(m, expected);
+            else
+                reference.summation_density(m, expected);
+            fused.update_with_density(y, m, found, form);
+            CHECK(fused.pairs_kept());
+            CHECK(found == expected);  // bit for bit
+            CHECK(sweeps(fused, y.size()) == sweeps(reference, y.size()));
+            for (auto& p : y) p *= 0.8;  // packed closer: the pairs outgrow their room
+        }
+    }
+    Hood<Dim> hood(1.3 * dx, domain);
+    std::vector<double> rho(x.size()), short_mass(x.size() - 1);
+    CHECK_THROWS_WITH(hood.update_with_density(x, short_mass, rho, Form::summation), Catch::Contains("mass (its length)"));
+    std::vector<double> short_rho(x.size() - 1);
+    CHECK_THROWS_WITH(hood.update_with_density(x, m, short_rho, Form::summation), Catch::Contains("rho (its length)"));
+}
+
+TEST_CASE("the density summed in the sweep that keeps the pairs is summation_density's bit for bit in 2D", "[neighbours]") {
+    check_density_in_the_sweep<2>();
+}
+TEST_CASE("the density summed in the sweep that keeps the pairs is summation_density's bit for bit in 3D", "[neighbours]") {
+    check_density_in_the_sweep<3>();
+}

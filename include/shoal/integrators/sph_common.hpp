@@ -113,14 +113,22 @@ public:
     /// scalars, made the store's sweep memory-bound: dam break, a/dx = 100, one thread, 10.5 ms
     /// of a 135 ms ISPH step; docs/benchmarks.md, session 25.)
     void update(std::span<const vec_type> x, bool keep_pairs = false) {
-        if (!built_) {
-            search_.build(x, support_radius<KernelT>(h_));
-            built_ = true;
-        } else {
-            search_.update(x);
-        }
-        pairs_kept_ = false;
-        if (keep_pairs) keep_neighbour_pairs(x);
+        rebin(x);
+        if (keep_pairs) keep_neighbour_pairs(x, DensitySum{});
+    }
+
+    /// \brief Which density `update_with_density` sums: `summation_density`'s or `number_density`'s.
+    enum class DensityForm { summation, number };
+    /// \brief `update(x, true)`, and in the same sweep the density at x that
+    /// `summation_density(mass, rho)` (or `number_density`) then gives, bit for bit: the sweep that
+    /// keeps the pairs has each r_ij and r already, and the kernel value is one polynomial more.
+    /// (Dam break, a/dx = 100, ISPH step on 2 threads: the density's own sweep over the kept
+    /// pairs took 0.8 ms of a 24 ms step; docs/benchmarks.md, session 32.)
+    void update_with_density(std::span<const vec_type> x, std::span<const Scalar> mass, std::span<Scalar> rho, DensityForm form) {
+        if (mass.size() != x.size()) throw_invalid("mass (its length)", mass.size(), "the number of positions, " + std::to_string(x.size()));
+        if (rho.size() != x.size()) throw_invalid("rho (its length)", rho.size(), "the number of positions, " + std::to_string(x.size()));
+        rebin(x);
+        keep_neighbour_pairs(x, DensitySum{mass.data(), rho.data(), form == DensityForm::number});
     }
 
     /// \brief Whether the last update kept the neighbour pairs.
@@ -246,7 +254,22 @@ private:
     // (rare: a particle gains neighbours a few at a time) is searched again after the sweep and
     // its pairs appended at the end, in particle order, so the layout does not depend on the
     // thread count. The first update, or a new particle count, counts the neighbours first.
-    void keep_neighbour_pairs(std::span<const vec_type> x) {
+    // Where the kept-pairs sweep also sums the density (update_with_density); rho null: it does not.
+    struct DensitySum {
+        const Scalar* mass = nullptr;
+        Scalar* rho = nullptr;
+        bool number = false;
+    };
+    void rebin(std::span<const vec_type> x) {
+        if (!built_) {
+            search_.build(x, support_radius<KernelT>(h_));
+            built_ = true;
+        } else {
+            search_.update(x);
+        }
+        pairs_kept_ = false;
+    }
+    void keep_neighbour_pairs(std::span<const vec_type> x, DensitySum density) {
         const std::size_t n = x.size();
         kept_x_.assign(x.begin(), x.end());
         if (pair_count_.size() != n) {
@@ -263,16 +286,17 @@ private:
         resize_pairs(room);
         pair_overflow_.assign(n, 0);
         parallel_for(n, [&](std::size_t i) {
-            const std::size_t count = store_pairs(i, pair_start_[i], pair_start_[i + 1]);
+            const std::size_t count = density.rho ? store_pairs<true>(i, pair_start_[i], pair_start_[i + 1], density)
+                                                  : store_pairs<false>(i, pair_start_[i], pair_start_[i + 1], density);
             pair_count_[i] = count;
             pair_overflow_[i] = count > pair_start_[i + 1] - pair_start_[i];
         });
-        for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t i = 0; i < n; ++i) {  // (the density is complete: the first sweep visited every neighbour)
             if (!pair_overflow_[i]) continue;
             pair_start_[i] = room;
             room += pair_count_[i];
             resize_pairs(room);
-            store_pairs(i, pair_start_[i], room);
+            store_pairs<false>(i, pair_start_[i], room, density);
         }
         pairs_kept_ = true;
     }
@@ -294,17 +318,24 @@ private:
         search_.for_each_neighbour(i, [&](std::size_t, const vec_type&, Scalar) { ++count; });
         return count;
     }
-    // Writes particle i's pairs into slots [first, end) as far as they fit; returns how many it has.
-    std::size_t store_pairs(std::size_t i, std::size_t first, std::size_t end) {
+    // Writes particle i's pairs into slots [first, end) as far as they fit; returns how many it
+    // has. WithDensity: also rho_i, summed over all of them in the order summation_density and
+    // number_density take (the self term first).
+    template <bool WithDensity>
+    std::size_t store_pairs(std::size_t i, std::size_t first, std::size_t end, const DensitySum& density) {
         std::size_t k = first;
+        Scalar sum = 0;
+        if constexpr (WithDensity) sum = (density.number ? Scalar(1) : density.mass[i]) * kernel_.W(Scalar(0), h_);
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
+            const Scalar r = std::sqrt(r2);
             if (k < end) {
-                const Scalar r = std::sqrt(r2);
                 pair_j_[k] = static_cast<std::uint32_t>(j);
                 pair_factor_[k] = gradient_factor(r);
             }
+            if constexpr (WithDensity) sum += density.number ? W(r) : density.mass[j] * W(r);
             ++k;
         });
+        if constexpr (WithDensity) density.rho[i] = density.number ? density.mass[i] * sum : sum;
         return k - first;
     }
     void resize_pairs(std::size_t size) {

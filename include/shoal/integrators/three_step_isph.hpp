@@ -267,8 +267,14 @@ public:
             if (is_fluid_[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
         });
         move_boundaries(x, x_old, state.time, dt_in);
-        hood_.update(x, options_.keep_neighbour_pairs);  // the rest of the step sweeps r* a dozen times
-        density(m, rho);
+        // The rest of the step sweeps r* a dozen times: the pairs are kept, and the density summed
+        // in the sweep that keeps them.
+        if (options_.keep_neighbour_pairs) {
+            hood_.update_with_density(x, m, rho, multiphase ? Neighbourhood_t::DensityForm::number : Neighbourhood_t::DensityForm::summation);
+        } else {
+            hood_.update(x);
+            density(m, rho);
+        }
         // MorrisLaplacian: the walls' share of rho* is taken at r(t): the wall rows of the
         // pressure system already carry the wall-normal motion (Neumann data), so the source
         // must not count it again. (ConsistentLaplacian differentiates the correction itself.)

@@ -21,7 +21,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <numeric>
 #include <span>
 #include <vector>
 
@@ -59,9 +58,8 @@ public:
     void update(std::span<const vec_type> x) {
         if (x.size() >= std::numeric_limits<index_type>::max())
             throw_invalid("particle count", x.size(), "< 2^32 - 1");
-        // One sweep on all threads checks every position and finds the extent of the open axes
-        // (serial, the two took most of a 0.2 ms update on the dam break at a/dx = 100). Where a
-        // position is refused, the serial check names the first one.
+        // One sweep on all threads checks every position and finds the extent of the open axes;
+        // where a position is refused, the serial check names the first one.
         std::array<Scalar, Dim> lo{}, hi{};
         if (!sweep_positions(x, lo, hi)) domain_.check_positions(x, OutflowPositions::accept);
         setup_grid(x.size(), lo, hi);
@@ -236,8 +234,11 @@ private:
     }
 
     // Each cell's stencil as runs of cells (`for_each_stencil_run`), built again only when the
-    // grid's shape changes: the scans then read a cell's 3 (2D) or 9 (3D) runs instead of
-    // working out its neighbour coordinates (two integer divisions per axis) for every particle.
+    // grid's shape changes: the scans then read a cell's runs (one per stencil row, two where a
+    // periodic x axis wraps) instead of working out its neighbour coordinates (two integer
+    // divisions per axis) for every particle. (Build plus sweep of 1e5 particles, 2D: the serial
+    // pair sweep 4.5 -> 3.6 ms, the gather on 2 threads 4.3 -> 2.7 ms with the binning below;
+    // docs/benchmarks.md, session 32.)
     void stencil_runs(std::size_t ncells) {
         if (run_start_.size() == ncells + 1 && stencil_shape_ == ncell_) return;
         stencil_shape_ = ncell_;
@@ -249,10 +250,12 @@ private:
         }
     }
 
-    // Counting sort by cell; within a cell, ids stay ascending (deterministic order). On all
-    // threads: each takes a block of particles in order, counts them per cell, and places them
-    // after the blocks before its own, so the slots are the same for any thread count. (Serial,
-    // the counting and placing took 1.4 % of the main thread's time in the dam break's ISPH step.)
+    // Counting sort by cell; within a cell, ids stay ascending (deterministic order). On up to
+    // `max_bin_blocks` threads: each takes a block of particles in order, counts them per cell,
+    // and places them after the blocks before its own, so the slots are the same for any thread
+    // count. Serially where the particles are few, or fewer than the cells (the blocks' counts,
+    // one per cell, would then cost more than the sort). (Serial, the counting and placing took
+    // about 1.5 % of the main thread's samples in the dam break's ISPH step on 2 threads.)
     void bin(std::span<const vec_type> x) {
         const auto n = static_cast<index_type>(x.size());
         std::size_t ncells = 1;
@@ -264,7 +267,7 @@ private:
         slot_of_.resize(n);
         slot_cell_.resize(n);
         sorted_x_.resize(n);
-        const int threads = n >= parallel_bin_particles ? std::max(1, max_threads()) : 1;
+        const int threads = n >= parallel_bin_particles && ncells <= n ? std::clamp(max_threads(), 1, max_bin_blocks) : 1;
         fill_.assign(static_cast<std::size_t>(threads) * ncells, 0);  // per block: its count, then its next slot, per cell
         SHOAL_OMP(parallel num_threads(threads))
         {
@@ -307,8 +310,9 @@ private:
             }
         }
     }
-    // Fewer particles are binned on one thread.
+    // Fewer particles are binned on one thread; at most this many blocks otherwise.
     static constexpr index_type parallel_bin_particles = 4096;
+    static constexpr int max_bin_blocks = 4;
 
     // Distinct neighbour coordinates of `c` along `axis`, ascending; returns how many (1..3).
     [[nodiscard]] int axis_neighbours(int axis, int c, std::array<int, 3>& out) const {
@@ -328,7 +332,7 @@ private:
 
     // Calls visit(begin, end) for the slot ranges of all cells in the stencil of cell `c`;
     // consecutive x cells are merged into one range. The runs of cells come from the table that
-    // `bin` keeps for the grid's shape (see `stencil_runs_`).
+    // `bin` keeps for the grid's shape (see `stencil_runs`).
     template <class Visit>
     void for_each_stencil_range(index_type c, Visit&& visit) const {
         for (index_type k = run_start_[c]; k < run_start_[c + 1]; ++k)

@@ -284,7 +284,7 @@ private:
         }
         const S bnorm = b.norm();
         Eigen::Matrix<S, Eigen::Dynamic, 1> r;
-        detail::multiply(A, x, r);  // on all threads (Eigen's product here took 0.14 ms of each dam-break PPE solve, serial)
+        detail::multiply(A, x, r);  // on all threads (with Eigen's product, this residual took 0.14 ms of each dam-break PPE solve)
         r = b - r;
         report.residual = bnorm > S(0) ? static_cast<double>(r.norm() / bnorm) : 0.0;
         report.converged = report.residual <= 10 * tolerance && x.allFinite();
