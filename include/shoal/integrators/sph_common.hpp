@@ -249,17 +249,13 @@ public:
     }
 
 private:
-    // One sweep of the search writes each particle's pairs into the room the previous update's
-    // count left it (that count + `pair_slack`). A particle with more neighbours than its room
-    // (rare: a particle gains neighbours a few at a time) is searched again after the sweep and
-    // its pairs appended at the end, in particle order, so the layout does not depend on the
-    // thread count. The first update, or a new particle count, counts the neighbours first.
     // Where the kept-pairs sweep also sums the density (update_with_density); rho null: it does not.
     struct DensitySum {
         const Scalar* mass = nullptr;
         Scalar* rho = nullptr;
         bool number = false;
     };
+    // Bins the particles at x (the first call builds the search), dropping any kept pairs.
     void rebin(std::span<const vec_type> x) {
         if (!built_) {
             search_.build(x, support_radius<KernelT>(h_));
@@ -269,6 +265,12 @@ private:
         }
         pairs_kept_ = false;
     }
+    // One sweep of the search writes each particle's pairs into the room the previous update's
+    // count left it (that count + `pair_slack`). A particle with more neighbours than its room
+    // (rare: a particle gains neighbours a few at a time) is searched again after the sweep and
+    // its pairs appended at the end, in particle order, so the layout does not depend on the
+    // thread count. The first update, or a new particle count, counts the neighbours first.
+    // With density.rho, the first sweep also sums each particle's density (store_pairs).
     void keep_neighbour_pairs(std::span<const vec_type> x, DensitySum density) {
         const std::size_t n = x.size();
         kept_x_.assign(x.begin(), x.end());
