@@ -128,7 +128,7 @@ public:
         if (mass.size() != x.size()) throw_invalid("mass (its length)", mass.size(), "the number of positions, " + std::to_string(x.size()));
         if (rho.size() != x.size()) throw_invalid("rho (its length)", rho.size(), "the number of positions, " + std::to_string(x.size()));
         rebin(x);
-        keep_neighbour_pairs(x, DensitySum{mass.data(), rho.data(), form == DensityForm::number});
+        keep_neighbour_pairs(x, DensitySum{mass.data(), rho.data(), kernel_.W(Scalar(0), h_), form});
     }
 
     /// \brief Whether the last update kept the neighbour pairs.
@@ -253,7 +253,8 @@ private:
     struct DensitySum {
         const Scalar* mass = nullptr;
         Scalar* rho = nullptr;
-        bool number = false;
+        Scalar w0 = 0;  // W(0), the self term's kernel value
+        DensityForm form = DensityForm::summation;
     };
     // Bins the particles at x (the first call builds the search), dropping any kept pairs.
     void rebin(std::span<const vec_type> x) {
@@ -288,8 +289,10 @@ private:
         resize_pairs(room);
         pair_overflow_.assign(n, 0);
         parallel_for(n, [&](std::size_t i) {
-            const std::size_t count = density.rho ? store_pairs<true>(i, pair_start_[i], pair_start_[i + 1], density)
-                                                  : store_pairs<false>(i, pair_start_[i], pair_start_[i + 1], density);
+            const std::size_t first = pair_start_[i], end = pair_start_[i + 1];
+            const std::size_t count = !density.rho                            ? store_pairs<false>(i, first, end, density)
+                                      : density.form == DensityForm::number ? store_pairs<true, DensityForm::number>(i, first, end, density)
+                                                                            : store_pairs<true, DensityForm::summation>(i, first, end, density);
             pair_count_[i] = count;
             pair_overflow_[i] = count > pair_start_[i + 1] - pair_start_[i];
         });
@@ -321,23 +324,24 @@ private:
         return count;
     }
     // Writes particle i's pairs into slots [first, end) as far as they fit; returns how many it
-    // has. WithDensity: also rho_i, summed over all of them in the order summation_density and
-    // number_density take (the self term first).
-    template <bool WithDensity>
+    // has. WithDensity: also rho_i in the given form, summed over all of them in the order
+    // summation_density and number_density take (the self term first).
+    template <bool WithDensity, DensityForm Form = DensityForm::summation>
     std::size_t store_pairs(std::size_t i, std::size_t first, std::size_t end, const DensitySum& density) {
+        constexpr bool number = Form == DensityForm::number;
         std::size_t k = first;
         Scalar sum = 0;
-        if constexpr (WithDensity) sum = (density.number ? Scalar(1) : density.mass[i]) * kernel_.W(Scalar(0), h_);
+        if constexpr (WithDensity) sum = number ? density.w0 : density.mass[i] * density.w0;
         search_.for_each_neighbour(i, [&](std::size_t j, const vec_type&, Scalar r2) {
             const Scalar r = std::sqrt(r2);
             if (k < end) {
                 pair_j_[k] = static_cast<std::uint32_t>(j);
                 pair_factor_[k] = gradient_factor(r);
             }
-            if constexpr (WithDensity) sum += density.number ? W(r) : density.mass[j] * W(r);
+            if constexpr (WithDensity) sum += number ? W(r) : density.mass[j] * W(r);
             ++k;
         });
-        if constexpr (WithDensity) density.rho[i] = density.number ? density.mass[i] * sum : sum;
+        if constexpr (WithDensity) density.rho[i] = number ? density.mass[i] * sum : sum;
         return k - first;
     }
     void resize_pairs(std::size_t size) {

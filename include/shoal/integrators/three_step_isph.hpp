@@ -270,7 +270,7 @@ public:
         // The rest of the step sweeps r* a dozen times: the pairs are kept, and the density summed
         // in the sweep that keeps them.
         if (options_.keep_neighbour_pairs) {
-            hood_.update_with_density(x, m, rho, multiphase ? Neighbourhood_t::DensityForm::number : Neighbourhood_t::DensityForm::summation);
+            hood_.update_with_density(x, m, rho, density_form);
         } else {
             hood_.update(x);
             density(m, rho);
@@ -329,8 +329,9 @@ private:
     [[nodiscard]] PhaseTable<Rheology> phases() const { return {options_.rheology, options_.sph.rho0}; }
 
     // rho* by summation: sum_j m_j W_ij with one phase, m_i sum_j W_ij (number density) with several.
+    static constexpr auto density_form = multiphase ? Neighbourhood_t::DensityForm::number : Neighbourhood_t::DensityForm::summation;
     void density(std::span<const Scalar> m, std::span<Scalar> rho) const {
-        if constexpr (multiphase)
+        if constexpr (density_form == Neighbourhood_t::DensityForm::number)
             hood_.number_density(m, rho);
         else
             hood_.summation_density(m, rho);
