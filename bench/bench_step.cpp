@@ -19,6 +19,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <span>
+#include <string>
 
 #include "shoal/core/errors.hpp"
 #include "shoal/core/memory.hpp"
@@ -213,6 +215,90 @@ void one_resolution(benchmark::internal::Benchmark* b) {
     b->Args({100, 1})->ArgNames({"a_over_dx", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("PayOnlyForUse/Newtonian")->Apply(one_resolution);
+
+// The same one-phase Newtonian ISPH step against a hand-specialised one. The viscosity law enters
+// an ISPH step only in its viscous sub-step (ThreeStepISPH::viscous_step: the law's mu_eff, the
+// phases' viscosity sum, the walls taking part); the rest of the step has no rheology in it.
+// HandNewtonianMorris is that sub-step written by hand for one Newtonian fluid and no-slip walls:
+// Morris's term with 2 mu a constant in the pair loop, no per-particle viscosity array, no calls
+// through the law, the phase table or the wall test. The benchmark steps both compositions from the
+// same state during its warm-up and stops with an error unless they agree bit for bit, so the
+// two time the same arithmetic.
+struct HandNewtonianMorris {
+    static constexpr bool implicit = false;
+    double mu = shoal::Newtonian{}.mu;  // water, the dam break's fluid
+
+    template <bool, class Hood, class S, int Dim, class MuOf, class PairSum, class TakesPart>
+    void add(const Hood& hood, std::span<const S> mass, std::span<const shoal::Vec<S, Dim>> v, std::span<const S> rho,
+             std::span<const unsigned char> is_fluid, MuOf&&, PairSum&&, TakesPart&&, S eta_sq, std::span<shoal::Vec<S, Dim>> accel,
+             shoal::ViscousScratch<S, Dim>&) const {
+        using V = shoal::Vec<S, Dim>;
+        const S two_mu = static_cast<S>(2 * mu);
+        hood.for_each_pair_in_parallel([&](std::size_t i, std::size_t j, const V& rij, S r2) {
+            const bool fluid_i = is_fluid[i] != 0, fluid_j = is_fluid[j] != 0;
+            if (!fluid_i && !fluid_j) return;
+            const S r = std::sqrt(r2);
+            const V g = hood.gradW(rij, r);
+            if (fluid_i && fluid_j) {
+                const S c = two_mu * rij.dot(g) / (rho[i] * rho[j] * (r * r + eta_sq));
+                const V vij = v[i] - v[j];
+                accel[i] += (mass[j] * c) * vij;
+                accel[j] -= (mass[i] * c) * vij;
+                return;
+            }
+            const std::size_t f = fluid_i ? i : j, w = fluid_i ? j : i;
+            const S c = mass[w] * two_mu * rij.dot(g) / (rho[f] * rho[w] * (r * r + eta_sq));
+            accel[f] += c * (v[f] - v[w]);
+        });
+    }
+};
+template <int D, class S>
+using HandViscousISPH = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, HandNewtonianMorris>;
+
+// Times Solver's step on the dam break as BM_DamBreakStep does, after checking, in the warm-up
+// steps, that Solver and Reference give the same particles bit for bit.
+template <class Solver, class Reference>
+void BM_DamBreakStepAgainst(benchmark::State& bench) {
+    const double dx = column_width / static_cast<double>(bench.range(0));
+    const int previous_threads = shoal::max_threads();
+    shoal::set_threads(static_cast<int>(bench.range(1)));
+    auto o = options_for<Solver>(dx);
+    auto o_reference = options_for<Reference>(dx);
+    typename Solver::state_type state, reference_state;
+    build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
+    reference_state = state;
+    Solver solver(o);
+    Reference reference(o_reference);
+    set_hydrostatic(solver, state);
+    set_hydrostatic(reference, reference_state);
+    auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
+    try {
+        for (int k = 0; k < warm_up_steps; ++k) {
+            step();
+            reference.step(reference_state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, reference.limits(reference_state)));
+        }
+    } catch (const shoal::error& e) {
+        bench.SkipWithError(e.what());
+        shoal::set_threads(previous_threads);
+        return;
+    }
+    const auto x = state.particles[shoal::field::position], x_reference = reference_state.particles[shoal::field::position];
+    const auto v = state.particles[shoal::field::velocity], v_reference = reference_state.particles[shoal::field::velocity];
+    for (std::size_t i = 0; i < state.particles.size(); ++i)
+        if (x[i] != x_reference[i] || v[i] != v_reference[i]) {
+            bench.SkipWithError(("the two compositions differ at particle " + std::to_string(i)).c_str());
+            shoal::set_threads(previous_threads);
+            return;
+        }
+    for (auto _ : bench) step();
+    shoal::set_threads(previous_threads);
+    bench.counters["particles"] = static_cast<double>(state.particles.size());
+    bench.counters["particle_steps_per_s"] =
+        benchmark::Counter(static_cast<double>(state.particles.size()) * static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_TEMPLATE(BM_DamBreakStepAgainst, HandViscousISPH<2, double>, ValidatedISPH<2, double>)
+    ->Name("PayOnlyForUse/HandSpecialised")
+    ->Apply(one_resolution);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, OnePhaseList<2, double>)->Name("PayOnlyForUse/Phases1")->Apply(one_resolution);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, TwoPhaseList<2, double>)->Name("PayOnlyForUse/Phases2")->Apply(one_resolution);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, StandardSPH<2, double>)->Name("PayOnlyForUse/WCSPHNewtonian")->Apply(one_resolution);

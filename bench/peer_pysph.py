@@ -6,7 +6,7 @@ usage: peer_pysph.py DAM_BREAK_DRIVER OUT_DIR [--dx 0.01] [--threads 1] [--pysph
 
 Both codes collapse a 1 m x 2 m water column at the same spacing dx (PySPH's dam_break_2d
 example: a 4 m x 4 m container, WendlandQuintic kernel, h = 1.3 dx; shoal's dam_break driver: a
-4 m x 3 m tank, cubic spline for WCSPH, quintic spline for ISPH). Each PySPH scheme runs once for
+4 m x 3 m tank, the cubic spline for both solvers, the driver's default). Each PySPH scheme runs once for
 a single step (Cython compiles its kernels on first use; not timed), then for --pysph-steps steps (WCSPH) or --pysph-isph-steps (ISPH);
 its "Run took" time and the particle count of its last output give particle-steps per second.
 shoal runs its driver for a short simulated time and reports the same from its summary line.
