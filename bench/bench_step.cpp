@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <type_traits>
 
 #include "shoal/core/errors.hpp"
 #include "shoal/core/memory.hpp"
@@ -106,10 +107,30 @@ void set_hydrostatic(Solver& solver, typename Solver::state_type& state) {
         solver.set_hydrostatic(state, static_cast<scalar_of<Solver>>(Solver::dim == 2 ? column_height : 1.0));
 }
 
+// Steps Reference from the tank that BM_DamBreakStep builds, for its warm-up steps, and names the
+// first particle whose position or velocity differs from `state`'s (empty: none).
+template <class Reference, class State>
+std::string first_difference(const State& state, double dx) {
+    const auto o = options_for<Reference>(dx);
+    typename Reference::state_type reference_state;
+    build_tank<Reference>(reference_state, dx, shoal::wall_layers_for<typename Reference::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
+    Reference reference(o);
+    set_hydrostatic(reference, reference_state);
+    for (int k = 0; k < warm_up_steps; ++k)
+        reference.step(reference_state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, reference.limits(reference_state)));
+    const auto x = state.particles[shoal::field::position], v = state.particles[shoal::field::velocity];
+    const auto x_reference = reference_state.particles[shoal::field::position], v_reference = reference_state.particles[shoal::field::velocity];
+    for (std::size_t i = 0; i < state.particles.size(); ++i)
+        if (x[i] != x_reference[i] || v[i] != v_reference[i]) return "the two compositions differ at particle " + std::to_string(i);
+    return {};
+}
+
 // range(0): resolution (2D: a/dx; 3D: particles across the 0.5 m base), range(1): threads.
 // RefactorEvery > 1: ISPH reuses its incomplete factorisation for that many solves
-// (EigenBiCGSTAB::refactor_every).
-template <class Solver, int RefactorEvery = 1>
+// (EigenBiCGSTAB::refactor_every). Reference (not void): a composition that must compute the
+// same step; the benchmark stops with an error unless, after the warm-up steps, both give the
+// same positions and velocities bit for bit.
+template <class Solver, int RefactorEvery = 1, class Reference = void>
 void BM_DamBreakStep(benchmark::State& bench) {
     const double dx = (Solver::dim == 2 ? column_width : 0.5) / static_cast<double>(bench.range(0));
     const int threads = static_cast<int>(bench.range(1));
@@ -124,6 +145,13 @@ void BM_DamBreakStep(benchmark::State& bench) {
     auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
     try {
         for (int k = 0; k < warm_up_steps; ++k) step();
+        if constexpr (!std::is_void_v<Reference>) {
+            if (const std::string difference = first_difference<Reference>(state, dx); !difference.empty()) {
+                bench.SkipWithError(difference.c_str());
+                shoal::set_threads(previous_threads);
+                return;
+            }
+        }
     } catch (const shoal::error& e) {
         bench.SkipWithError(e.what());
         shoal::set_threads(previous_threads);
@@ -221,9 +249,9 @@ BENCHMARK_TEMPLATE(BM_DamBreakStep, ValidatedISPH<2, double>)->Name("PayOnlyForU
 // phases' viscosity sum, the walls taking part); the rest of the step has no rheology in it.
 // HandNewtonianMorris is that sub-step written by hand for one Newtonian fluid and no-slip walls:
 // Morris's term with 2 mu a constant in the pair loop, no per-particle viscosity array, no calls
-// through the law, the phase table or the wall test. The benchmark steps both compositions from the
-// same state during its warm-up and stops with an error unless they agree bit for bit, so the
-// two time the same arithmetic.
+// through the law, the phase table or the wall test. The benchmark checks that it computes the
+// same step as the composition bit for bit (BM_DamBreakStep's Reference), so the two time the same
+// arithmetic.
 struct HandNewtonianMorris {
     static constexpr bool implicit = false;
     double mu = shoal::Newtonian{}.mu;  // water, the dam break's fluid
@@ -255,48 +283,7 @@ struct HandNewtonianMorris {
 template <int D, class S>
 using HandViscousISPH = shoal::ConsistentISPH<D, S, shoal::QuinticSpline, shoal::Newtonian, HandNewtonianMorris>;
 
-// Times Solver's step on the dam break as BM_DamBreakStep does, after checking, in the warm-up
-// steps, that Solver and Reference give the same particles bit for bit.
-template <class Solver, class Reference>
-void BM_DamBreakStepAgainst(benchmark::State& bench) {
-    const double dx = column_width / static_cast<double>(bench.range(0));
-    const int previous_threads = shoal::max_threads();
-    shoal::set_threads(static_cast<int>(bench.range(1)));
-    auto o = options_for<Solver>(dx);
-    auto o_reference = options_for<Reference>(dx);
-    typename Solver::state_type state, reference_state;
-    build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
-    reference_state = state;
-    Solver solver(o);
-    Reference reference(o_reference);
-    set_hydrostatic(solver, state);
-    set_hydrostatic(reference, reference_state);
-    auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
-    try {
-        for (int k = 0; k < warm_up_steps; ++k) {
-            step();
-            reference.step(reference_state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, reference.limits(reference_state)));
-        }
-    } catch (const shoal::error& e) {
-        bench.SkipWithError(e.what());
-        shoal::set_threads(previous_threads);
-        return;
-    }
-    const auto x = state.particles[shoal::field::position], x_reference = reference_state.particles[shoal::field::position];
-    const auto v = state.particles[shoal::field::velocity], v_reference = reference_state.particles[shoal::field::velocity];
-    for (std::size_t i = 0; i < state.particles.size(); ++i)
-        if (x[i] != x_reference[i] || v[i] != v_reference[i]) {
-            bench.SkipWithError(("the two compositions differ at particle " + std::to_string(i)).c_str());
-            shoal::set_threads(previous_threads);
-            return;
-        }
-    for (auto _ : bench) step();
-    shoal::set_threads(previous_threads);
-    bench.counters["particles"] = static_cast<double>(state.particles.size());
-    bench.counters["particle_steps_per_s"] =
-        benchmark::Counter(static_cast<double>(state.particles.size()) * static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK_TEMPLATE(BM_DamBreakStepAgainst, HandViscousISPH<2, double>, ValidatedISPH<2, double>)
+BENCHMARK_TEMPLATE(BM_DamBreakStep, HandViscousISPH<2, double>, 1, ValidatedISPH<2, double>)
     ->Name("PayOnlyForUse/HandSpecialised")
     ->Apply(one_resolution);
 BENCHMARK_TEMPLATE(BM_DamBreakStep, OnePhaseList<2, double>)->Name("PayOnlyForUse/Phases1")->Apply(one_resolution);
