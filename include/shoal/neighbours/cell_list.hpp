@@ -141,8 +141,11 @@ public:
 
 private:
     // The pairs (s, t > s) of the slots s in [begin, end), as f(id of s, id of t, rij, r2).
+    // Flattened: the visitor is inlined into the scan however large it is (GCC left WCSPH's
+    // pair body, 65 % of its step, as a call per pair, with its prologue and a reload of every
+    // captured array; docs/benchmarks.md, session 34).
     template <class F>
-    void pairs_from_slots(index_type begin, index_type end, F& f) const {
+    [[gnu::flatten]] void pairs_from_slots(index_type begin, index_type end, F& f) const {
         for (index_type s = begin; s < end; ++s) {
             const std::size_t i = ids_[s];
             auto g = [&](std::size_t j, const vec_type& d, Scalar r2) { f(i, j, d, r2); };
