@@ -74,12 +74,16 @@ public:
     template <class T>
     void put(const T& value) {
         static_assert(std::is_trivially_copyable_v<T>);
-        const auto* p = reinterpret_cast<const char*>(&value);
-        bytes_.insert(bytes_.end(), p, p + sizeof(T));
+        put_bytes(&value, sizeof(T));
     }
+    // Grown, then copied into: GCC 12 reported a range insert here as overflowing its
+    // destination (-Wstringop-overflow, a false positive that came and went with inlining
+    // decisions elsewhere in the translation unit).
     void put_bytes(const void* data, std::size_t n) {
-        const auto* p = static_cast<const char*>(data);
-        bytes_.insert(bytes_.end(), p, p + n);
+        if (n == 0) return;
+        const std::size_t at = bytes_.size();
+        bytes_.resize(at + n);
+        std::memcpy(bytes_.data() + at, data, n);
     }
     void put_text(std::string_view s) {
         put(static_cast<std::uint32_t>(s.size()));
