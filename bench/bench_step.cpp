@@ -107,17 +107,29 @@ void set_hydrostatic(Solver& solver, typename Solver::state_type& state) {
         solver.set_hydrostatic(state, static_cast<scalar_of<Solver>>(Solver::dim == 2 ? column_height : 1.0));
 }
 
+// The tank at spacing dx for `solver` (its kernel's wall layers, its rho0), at hydrostatic rest.
+template <class Solver>
+typename Solver::state_type tank_at_rest(Solver& solver, double dx) {
+    const auto& o = solver.options();
+    typename Solver::state_type state;
+    build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
+    set_hydrostatic(solver, state);
+    return state;
+}
+
+// One step at the solver's adaptive time step.
+template <class Solver>
+void adaptive_step(Solver& solver, typename Solver::state_type& state) {
+    solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state)));
+}
+
 // Steps Reference from the tank that BM_DamBreakStep builds, for its warm-up steps, and names the
 // first particle whose position or velocity differs from `state`'s (empty: none).
 template <class Reference, class State>
 std::string first_difference(const State& state, double dx) {
-    const auto o = options_for<Reference>(dx);
-    typename Reference::state_type reference_state;
-    build_tank<Reference>(reference_state, dx, shoal::wall_layers_for<typename Reference::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
-    Reference reference(o);
-    set_hydrostatic(reference, reference_state);
-    for (int k = 0; k < warm_up_steps; ++k)
-        reference.step(reference_state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, reference.limits(reference_state)));
+    Reference reference(options_for<Reference>(dx));
+    auto reference_state = tank_at_rest(reference, dx);
+    for (int k = 0; k < warm_up_steps; ++k) adaptive_step(reference, reference_state);
     const auto x = state.particles[shoal::field::position], v = state.particles[shoal::field::velocity];
     const auto x_reference = reference_state.particles[shoal::field::position], v_reference = reference_state.particles[shoal::field::velocity];
     for (std::size_t i = 0; i < state.particles.size(); ++i)
@@ -138,11 +150,9 @@ void BM_DamBreakStep(benchmark::State& bench) {
     shoal::set_threads(threads);
     auto o = options_for<Solver>(dx);
     if constexpr (RefactorEvery > 1) o.pressure.refactor_every = RefactorEvery;
-    typename Solver::state_type state;
-    build_tank<Solver>(state, dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), o.sph.rho0);
     Solver solver(o);
-    set_hydrostatic(solver, state);
-    auto step = [&] { solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state))); };
+    auto state = tank_at_rest(solver, dx);
+    auto step = [&] { adaptive_step(solver, state); };
     try {
         for (int k = 0; k < warm_up_steps; ++k) step();
         if constexpr (!std::is_void_v<Reference>) {
