@@ -6,6 +6,8 @@ endfunction()
 shoal_add_example(summation_density)
 shoal_add_example(dam_break)
 shoal_add_example(channel_flow)
+shoal_add_example(wave_flume)
+target_compile_definitions(wave_flume PRIVATE SHOAL_WAVE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_wave_flume.py")
 target_compile_definitions(dam_break PRIVATE
   SHOAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_dam_break.py"
   SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation")

@@ -24,7 +24,7 @@ shoal_add_test_suite(test_core core/test_particles.cpp core/test_domain.cpp core
 shoal_add_test_suite(test_kernels kernels/test_kernels.cpp kernels/test_user_kernel.cpp)
 shoal_add_test_suite(test_neighbours neighbours/test_neighbour_search.cpp neighbours/test_neighbour_errors.cpp neighbours/test_parallel_pairs.cpp
   neighbours/test_kept_pairs.cpp)
-shoal_add_test_suite(test_scenes boundary/test_damping_zone.cpp boundary/test_wave_maker.cpp scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp)
+shoal_add_test_suite(test_scenes boundary/test_damping_zone.cpp boundary/test_wave_maker.cpp scenes/test_lattice.cpp scenes/test_beach.cpp scenes/test_coastal_measures.cpp scenes/test_reference_solutions.cpp scenes/test_wave_analysis.cpp)
 shoal_add_test_suite(test_integrators integrators/test_compositions.cpp integrators/test_isph_components.cpp integrators/test_reproducibility.cpp integrators/test_failure_diagnostics.cpp
                      integrators/test_wall_contact.cpp integrators/test_outflow.cpp integrators/test_shifting.cpp pressure/test_multigrid.cpp
                      pressure/test_gmres.cpp pressure/test_symmetric_pattern_lu.cpp)
@@ -36,7 +36,7 @@ target_link_libraries(test_io PRIVATE shoal_driver_cli)  # test_cli.cpp: the dri
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
-    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp)
+    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp validation/test_wave_flume.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()
@@ -57,7 +57,7 @@ endif()
 # in the test file). ctest would start a process per test case and redo the run in each, so each
 # group, tagged [run-NAME], is one ctest entry running all its test cases in one process; a
 # [!mayfail] case in it reports its failure without failing the entry.
-catch_discover_tests(test_validation TEST_SPEC "~[shared-run]" TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests
+catch_discover_tests(test_validation TEST_SPEC "~[shared-run]~[slow]" TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests
                      PROPERTIES LABELS "validation" ENVIRONMENT "OMP_NUM_THREADS=1")
 # The groups are read from the sources, so that no tagged case is left out of both lists.
 set(_shared_runs "")
@@ -150,6 +150,10 @@ if(SHOAL_BUILD_EXAMPLES)
             $<TARGET_FILE:dam_break> $<TARGET_FILE:open_beach> $<TARGET_FILE:seawall> $<TARGET_FILE:channel_flow>
             ${CMAKE_CURRENT_BINARY_DIR}/driver_failure_contract)
   set_tests_properties(driver_failure_contract PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME driver_wave_flume
+    COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_wave_flume.py $<TARGET_FILE:wave_flume>
+            ${CMAKE_CURRENT_BINARY_DIR}/driver_wave_flume)
+  set_tests_properties(driver_wave_flume PROPERTIES LABELS "drivers" ENVIRONMENT "OMP_NUM_THREADS=1" COST 50)
   add_test(NAME docs_options_table_current
     COMMAND ${SHOAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/check_options_doc.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(docs_options_table_current PROPERTIES LABELS "drivers")

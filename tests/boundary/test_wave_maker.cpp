@@ -130,10 +130,21 @@ TEST_CASE("second-order Stokes elevation: a zero mean, crests higher than the tr
 }
 
 TEST_CASE("active absorption: the target when the paddle sees the target, a correction against a reflected wave", "[waves]") {
-    CHECK(absorbing_velocity(0.2, 0.03, 0.03, 0.6) == 0.2);
+    const double gain = shallow_water_absorption_gain(0.6);
+    CHECK(gain == Approx(std::sqrt(g / 0.6)));
+    CHECK(absorbing_velocity(0.2, 0.03, 0.03, gain) == 0.2);
     const double reflected = 0.01;
-    CHECK(absorbing_velocity(0.2, 0.03, 0.03 + reflected, 0.6) == Approx(0.2 - std::sqrt(g / 0.6) * reflected));
-    CHECK_THROWS_AS(absorbing_velocity(0, 0, 0, 0), shoal::invalid_argument);
+    CHECK(absorbing_velocity(0.2, 0.03, 0.03 + reflected, gain) == Approx(0.2 - std::sqrt(g / 0.6) * reflected));
+    CHECK_THROWS_AS(absorbing_velocity(0, 0, 0, -1), shoal::invalid_argument);
+    CHECK_THROWS_AS(shallow_water_absorption_gain(0), shoal::invalid_argument);
+    // The tuned gain omega / m_1: sqrt(g/h) for a long wave; at kh = 1.78 (T = 1.2 s in 0.6 m)
+    // omega / (2 tanh kh / (1 + 2kh / sinh 2kh)).
+    const LinearWave long_wave{.height = 0.01, .period = 60.0, .depth = 0.6};
+    CHECK(absorption_gain(long_wave) == Approx(std::sqrt(g / 0.6)).epsilon(1e-3));
+    const LinearWave w{.height = 0.05, .period = 1.2, .depth = 0.6};
+    const double kh = w.k() * w.depth;
+    CHECK(absorption_gain(w) == Approx(w.omega() * (1 + 2 * kh / std::sinh(2 * kh)) / (2 * std::tanh(kh))).epsilon(1e-12));
+    CHECK(absorption_gain(w) < 0.85 * std::sqrt(g / 0.6));
 }
 
 TEST_CASE("an absorbing piston: the target's motion while it sees the target, moving with a reflected crest", "[waves]") {
@@ -143,7 +154,7 @@ TEST_CASE("an absorbing piston: the target's motion while it sees the target, mo
     CHECK_NOTHROW(piston.validate());
     for (double t : {0.3, 1.1, 2.7, 5.0}) CHECK(piston.velocity(t) == Approx(target.velocity(t)).margin(1e-15));
     reflected = 0.01;  // a reflected crest at the paddle: the paddle gives way to it (moves back, -x)
-    CHECK(piston.velocity(3.0) == Approx(target.velocity(3.0) - std::sqrt(g / 0.6) * 0.01));
+    CHECK(piston.velocity(3.0) == Approx(target.velocity(3.0) - absorption_gain(target.wave) * 0.01));
     CHECK_THROWS_AS((AbsorbingPiston{.target = target, .measured = {}}.validate()), shoal::invalid_argument);
 }
 

@@ -9,7 +9,7 @@
 /// and 6 (dispersion, wave-maker theory); Biésel & Suquet (1951), La Houille Blanche 6 (transfer
 /// functions); Madsen (1971), J. Geophys. Res. 76(36) (second-order piston motion, in the form of
 /// Altomare et al. 2017, Coastal Eng. 127, eq. 8); Schäffer & Klopman (2000), J. Waterway, Port,
-/// Coastal, Ocean Eng. 126(2) (active absorption; here its shallow-water form).
+/// Coastal, Ocean Eng. 126(2) (active absorption, tuned to the wave's frequency).
 
 #include <cmath>
 #include <functional>
@@ -184,20 +184,35 @@ struct PistonWaveMaker {
     }
 };
 
-/// \brief Linear active absorption at a piston (Schäffer & Klopman 2000, shallow-water form):
-/// \f$ u(t) = u_T(t) + \sqrt{g/h}\,(\eta_T(t) - \eta_M(t)) \f$, with u_T, eta_T the target
-/// paddle velocity and elevation and eta_M the elevation measured at the paddle's face. A wave
-/// reflected back to the paddle shows up as eta_M - eta_T, and the correction moves the paddle
-/// with it, so that it leaves the flume instead of being reflected again. Exact for long waves;
-/// for kh of order 1 it absorbs most of a reflected wave, not all.
-inline double absorbing_velocity(double target_velocity, double target_elevation, double measured_elevation, double depth,
-                                 double g = standard_gravity) {
+/// \brief Linear active absorption at a piston (Schäffer & Klopman 2000):
+/// \f$ u(t) = u_T(t) + G\,(\eta_T(t) - \eta_M(t)) \f$, with u_T, eta_T the target paddle velocity
+/// and elevation and eta_M the elevation measured at the paddle's face. A wave reflected back to
+/// the paddle shows up as eta_M - eta_T, and the correction moves the paddle with it, so that it
+/// leaves the flume instead of being reflected again. The gain G: `absorption_gain` (tuned to a
+/// wave's frequency) or `shallow_water_absorption_gain`.
+inline double absorbing_velocity(double target_velocity, double target_elevation, double measured_elevation, double gain) {
+    require_non_negative("absorption gain", gain);
+    return target_velocity + gain * (target_elevation - measured_elevation);
+}
+
+/// \brief The gain that absorbs a wave of `wave`'s frequency exactly by linear theory: a piston
+/// that makes (or absorbs) a wave of amplitude a moves at omega S / 2 = omega a / m_1, with
+/// m_1 = H/S Biésel's transfer function, so \f$ G = \omega / m_1(kh) \f$. It tends to
+/// sqrt(g/h) for long waves, the shallow-water form, which over-absorbs shorter ones (by 22 % at
+/// kh = 1.8).
+inline double absorption_gain(const LinearWave& wave) {
+    wave.validate();
+    return wave.omega() / piston_height_over_stroke(wave.k() * wave.depth);
+}
+
+/// \brief The shallow-water gain \f$ G = \sqrt{g/h} \f$ (exact for long waves, any frequency).
+inline double shallow_water_absorption_gain(double depth, double g = standard_gravity) {
     require_positive("water depth", depth);
-    return target_velocity + std::sqrt(g / depth) * (target_elevation - measured_elevation);
+    return std::sqrt(g / depth);
 }
 
 /// \brief A piston that makes `target`'s wave and absorbs what comes back to it: its velocity is
-/// `absorbing_velocity(target.velocity(t), target.target_elevation(t), measured(t), depth)`,
+/// `absorbing_velocity(target.velocity(t), target.target_elevation(t), measured(t), absorption_gain(target.wave))`,
 /// with `measured(t)` the surface elevation at the paddle's face (for example a
 /// `BeachFlume::surface_elevation` just in front of the paddle), read whenever the solver asks
 /// for the paddle's velocity. Use `velocity(t)` as a `MovingBoundary` law. The paddle's
@@ -212,7 +227,7 @@ struct AbsorbingPiston {
         if (!measured) throw invalid_argument("shoal: an absorbing piston needs the measured elevation at its face; valid: a function of t");
     }
     [[nodiscard]] double velocity(double t) const {
-        return absorbing_velocity(target.velocity(t), target.target_elevation(t), measured(t), target.wave.depth, target.wave.g);
+        return absorbing_velocity(target.velocity(t), target.target_elevation(t), measured(t), absorption_gain(target.wave));
     }
 };
 
