@@ -172,8 +172,11 @@ template <class Solver>
 int simulate(const Options& opt) {
     const auto g = geometry_of(opt);
     const auto gauges = gauges_of(opt, g);
-    const auto window = window_of(opt, g, gauges);
-    const double t_end = t_end_of(opt, window);
+    const auto clean = window_of(opt, g, gauges);
+    const double t_end = t_end_of(opt, clean);
+    // The analysis runs over the clean window, stretched to 3 periods where it is shorter (the
+    // waves line then says it reaches past the reflection's return).
+    const shoal::AnalysisWindow window{clean.start, std::min(t_end, std::max(clean.end, clean.start + 3 * opt.wave_period))};
     const double dx = shoal::spacing_dividing_depth(opt.dx, opt.depth);
     if (std::abs(dx - opt.dx) > 1e-12 * opt.dx)
         std::fprintf(stderr, "wave_flume: dx %g m -> %.10g m, which divides the depth %g m (the still surface on the lattice)\n", opt.dx, dx,
@@ -249,18 +252,18 @@ int simulate(const Options& opt) {
             const double expected = 0.5 * span * (1 / first.theory_celerity + 1 / last.theory_celerity);
             try {
                 const double lag = shoal::phase_lag(records.front().t, records.front().eta, records.back().eta, window.start,
-                                                    std::min(window.end, t_end), wave.period, expected);
+                                                    window.end, wave.period, expected);
                 celerity_error = expected / lag - 1;
             } catch (const shoal::invalid_argument&) {
             }
         }
         const double reflection = records.size() >= 2 ? shoal::reflection_coefficient(wave, records[0], records[1], window) : NAN;
-        const bool window_clean = t_end <= window.end + 1e-9;
+        const bool window_clean = window.end <= clean.end + 1e-9;
         std::fprintf(stderr,
                      "waves: window_start=%.3f window_end=%.3f%s gauges=%zu first_x=%.3f height=%.5f zero_crossing_height=%.5f "
                      "theory_height=%.5f height_error=%.4f period_error=%.4f celerity_error=%.4f last_x=%.3f height_loss=%.4f "
                      "reflection=%.4f volume_change=%.5f\n",
-                     window.start, std::min(window.end, t_end), window_clean ? "" : " (past the reflection's return)", rows.size(), first.x,
+                     window.start, window.end, window_clean ? "" : " (past the reflection's return)", rows.size(), first.x,
                      first.harmonic_height, first.height, first.theory_height, first.harmonic_height / first.theory_height - 1,
                      first.period / first.theory_period - 1, celerity_error, last.x, 1 - last.harmonic_height / first.harmonic_height,
                      reflection, flume.volume_change());
