@@ -20,6 +20,27 @@
 
 namespace shoal {
 
+namespace detail {
+/// The end of the window [t0, t1] trimmed to a whole number of periods (at least one).
+inline double whole_periods_end(double t0, double t1, double period) {
+    require_positive("period", period);
+    const double periods = std::floor((t1 - t0) / period);
+    if (periods < 1) throw_invalid("wave analysis window", t1 - t0, ">= one period, " + detail::to_text(period) + " s");
+    return t0 + periods * period;
+}
+/// The samples of (t, eta) with t0 <= t < t1.
+inline std::pair<std::vector<double>, std::vector<double>> samples_between(std::span<const double> t, std::span<const double> eta,
+                                                                           double t0, double t1) {
+    std::pair<std::vector<double>, std::vector<double>> out;
+    for (std::size_t n = 0; n < t.size() && n < eta.size(); ++n)
+        if (t[n] >= t0 && t[n] < t1) {
+            out.first.push_back(t[n]);
+            out.second.push_back(eta[n]);
+        }
+    return out;
+}
+}  // namespace detail
+
 /// \brief Mean height and period of the waves of a record.
 struct WaveStatistics {
     double height = 0;   ///< mean crest-to-trough height, m
@@ -73,19 +94,11 @@ inline WaveStatistics zero_crossing_statistics(std::span<const double> t, std::s
 /// of T / lag, far beyond any scheme's).
 inline double phase_lag(std::span<const double> t, std::span<const double> eta1, std::span<const double> eta2, double t0, double t1,
                         double period, double expected_lag) {
-    require_positive("period", period);
-    const double periods = std::floor((t1 - t0) / period);
-    if (periods < 1) throw_invalid("wave analysis window", t1 - t0, ">= one period, " + detail::to_text(period) + " s");
-    const double end = t0 + periods * period;
     if (eta1.size() != t.size() || eta2.size() != t.size())
         throw_invalid("record length", static_cast<double>(std::min(eta1.size(), eta2.size())), "the number of times, " + std::to_string(t.size()));
-    std::vector<double> tw, e1, e2;
-    for (std::size_t n = 0; n < t.size(); ++n)
-        if (t[n] >= t0 && t[n] < end) {
-            tw.push_back(t[n]);
-            e1.push_back(eta1[n]);
-            e2.push_back(eta2[n]);
-        }
+    const double end = detail::whole_periods_end(t0, t1, period);
+    const auto [tw, e1] = detail::samples_between(t, eta1, t0, end);
+    const auto e2 = detail::samples_between(t, eta2, t0, end).second;
     detail::check_record(tw, e1);
     const double omega = 2 * std::numbers::pi / period;
     const double dphi = std::arg(detail::fourier_coefficient(tw, e1, omega)) - std::arg(detail::fourier_coefficient(tw, e2, omega));
@@ -133,16 +146,7 @@ struct GaugeWaves {
 /// whole number of periods (wave_gauge.hpp's Fourier coefficient): a crest-to-trough height
 /// free of the noise that a zero-crossing height picks up, a little below it for a Stokes wave.
 inline double first_harmonic_amplitude(const GaugeRecord& r, double period, const AnalysisWindow& window) {
-    require_positive("period", period);
-    const double periods = std::floor(window.duration() / period);
-    if (periods < 1) throw_invalid("wave analysis window", window.duration(), ">= one period, " + detail::to_text(period) + " s");
-    const double end = window.start + periods * period;
-    std::vector<double> t, eta;
-    for (std::size_t n = 0; n < r.t.size(); ++n)
-        if (r.t[n] >= window.start && r.t[n] < end) {
-            t.push_back(r.t[n]);
-            eta.push_back(r.eta[n]);
-        }
+    const auto [t, eta] = detail::samples_between(r.t, r.eta, window.start, detail::whole_periods_end(window.start, window.end, period));
     detail::check_record(t, eta);
     return std::abs(detail::fourier_coefficient(t, eta, 2 * std::numbers::pi / period));
 }
@@ -204,16 +208,9 @@ inline std::vector<GaugeWaves> analyse_gauges(const waves::LinearWave& wave, con
 /// depth). Throws where the gauges stand near a multiple of half a wavelength apart.
 inline IncidentReflected incident_reflected(const waves::LinearWave& wave, const GaugeRecord& a, const GaugeRecord& b,
                                             const AnalysisWindow& window) {
-    const double periods = std::floor(window.duration() / wave.period);
-    if (periods < 1) throw_invalid("wave analysis window", window.duration(), ">= one period, " + detail::to_text(wave.period) + " s");
-    const double end = window.start + periods * wave.period;
-    std::vector<double> t, ea, eb;
-    for (std::size_t n = 0; n < a.t.size() && n < b.t.size(); ++n)
-        if (a.t[n] >= window.start && a.t[n] < end) {
-            t.push_back(a.t[n]);
-            ea.push_back(a.eta[n]);
-            eb.push_back(b.eta[n]);
-        }
+    const double end = detail::whole_periods_end(window.start, window.end, wave.period);
+    const auto [t, ea] = detail::samples_between(a.t, a.eta, window.start, end);
+    const auto eb = detail::samples_between(b.t, b.eta, window.start, end).second;
     return separate_incident_reflected(t, ea, eb, a.x, b.x, wave.period, wave.depth, wave.g);
 }
 

@@ -149,6 +149,7 @@ public:
         : geometry_((geometry.validate(), geometry)),
           paddle_((paddle.validate(), paddle)),
           absorption_(absorption),
+          absorption_gain_(waves::absorption_gain(paddle.wave)),
           options_(configure(std::move(options), geometry)),
           scene_(build_wave_flume(state_.particles, geometry, dx(), static_cast<double>(options_.sph.rho0),
                                   wall_layers_for<typename Solver::kernel_type>(static_cast<double>(options_.sph.h_over_dx)))),
@@ -199,7 +200,7 @@ public:
     [[nodiscard]] double paddle_velocity(double t) const {
         if (!absorption_) return paddle_.velocity(t);
         const double absorbing = waves::absorbing_velocity(paddle_.velocity(t), paddle_.target_elevation(t), paddle_elevation(),
-                                                           waves::absorption_gain(paddle_.wave));
+                                                           absorption_gain_);
         return absorbing + (paddle_.displacement(t) - paddle_displacement()) / (drift_periods * paddle_.wave.period);
     }
     static constexpr double drift_periods = 4;
@@ -265,6 +266,7 @@ private:
     WaveFlumeGeometry geometry_;
     waves::PistonWaveMaker paddle_;
     bool absorption_;
+    double absorption_gain_;  // waves::absorption_gain of the paddle's wave
     Options options_;
     state_type state_;
     WaveFlumeScene scene_;

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "shoal/boundary/wave_maker.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
 
@@ -75,20 +76,10 @@ inline double dominant_period(std::span<const double> t, std::span<const double>
 }
 
 /// \brief Wave number k of linear waves of angular frequency omega on depth d:
-/// omega^2 = g k tanh(k d) (Newton's method from the deep-water guess).
+/// omega^2 = g k tanh(k d) (waves::wave_number).
 inline double linear_wave_number(double omega, double depth, double gravity = 9.81) {
     require_positive("omega", omega);
-    require_positive("depth", depth);
-    double k = std::max(omega * omega / gravity, omega / std::sqrt(gravity * depth));
-    for (int it = 0; it < 50; ++it) {
-        const double th = std::tanh(k * depth);
-        const double f = gravity * k * th - omega * omega;
-        const double df = gravity * (th + k * depth * (1 - th * th));
-        const double step = f / df;
-        k -= step;
-        if (std::abs(step) < 1e-14 * k) break;
-    }
-    return k;
+    return waves::wave_number(omega, depth, gravity);
 }
 
 /// \brief Amplitudes of the incident (travelling to +x) and reflected wave at one period.
