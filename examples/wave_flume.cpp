@@ -40,6 +40,7 @@ struct Options : examples::RunControl {
     double depth = 0.6, wave_height = 0.05, wave_period = 1.2, ramp_periods = 2, freeboard = 0.3;
     double slope = 0, dx = 0.02, output_every = 0.02, vtu_every = 1.0;
     double alpha = 0.01, delta = 0.1, cfl = 0.2, pressure_cfl = 0.4, ppe_relaxation = shoal::StabilisedSource{}.relaxation;
+    double predictor_fraction = 1.0;
     std::optional<double> damping_zone, length, toe, t_end, dt;
     std::string gauges;
     bool no_pictures = false;
@@ -134,6 +135,7 @@ typename Solver::Options solver_options(const Options& opt, double dx) {
         o.delta = opt.delta;
     }
     if constexpr (requires { o.pressure_cfl; }) o.pressure_cfl = opt.pressure_cfl;
+    if constexpr (requires { o.predictor_fraction; }) o.predictor_fraction = opt.predictor_fraction;
     if constexpr (requires { o.source.relaxation; }) o.source.relaxation = opt.ppe_relaxation;
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
@@ -328,6 +330,8 @@ bool parse(int argc, const char* const* argv, Options& opt) {
         .number("pressure-cfl", opt.pressure_cfl, "NUMBER", "ISPH: dt <= C h / sqrt(P_max / rho)", 1e-3, 1.0)
         .number("ppe-relaxation", opt.ppe_relaxation, "NUMBER",
                 "ISPH: the stabilised source's density relaxation gamma (Asai et al. 2012)", 0.0, 1.0)
+        .number("predictor-fraction", opt.predictor_fraction, "NUMBER",
+                "ISPH: beta in r* = r + beta dt V**, where the pressure is solved (1: the paper's)", 0.5, 1.0)
         .number("alpha", opt.alpha, "NUMBER", "WCSPH: artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .number("delta", opt.delta, "NUMBER", "WCSPH: density diffusion (Molteni & Colagrossi delta; 0 off)", 0.0, 1.0)
         .optional_number("t-end", opt.t_end, "SECONDS",

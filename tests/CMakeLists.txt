@@ -36,7 +36,8 @@ target_link_libraries(test_io PRIVATE shoal_driver_cli)  # test_cli.cpp: the dri
 # The experimental data live outside the repository, in ../shared/data/validation.
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
-    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp validation/test_wave_flume.cpp)
+    validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp validation/test_wave_flume.cpp
+    validation/test_standing_wave.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()
@@ -56,7 +57,8 @@ endif()
 # Test cases tagged [shared-run] check one expensive simulation from several sides (a static run
 # in the test file). ctest would start a process per test case and redo the run in each, so each
 # group, tagged [run-NAME], is one ctest entry running all its test cases in one process; a
-# [!mayfail] case in it reports its failure without failing the entry.
+# [!mayfail] case in it reports its failure without failing the entry. A long test case on its
+# own is tagged the same way (a group of one), so that it gets the COST below.
 catch_discover_tests(test_validation TEST_SPEC "~[shared-run]~[slow]" TEST_PREFIX "test_validation:" EXTRA_ARGS -w NoTests
                      PROPERTIES LABELS "validation" ENVIRONMENT "OMP_NUM_THREADS=1")
 # The groups are read from the sources, so that no tagged case is left out of both lists.

@@ -123,12 +123,12 @@ void check_progressive_case(const char* name, double height, waves::WaveTheory t
 // The reduced cases' thresholds (fixed before their first run) are looser than the full cases';
 // at 15 particles over the depth neither solver meets them yet (docs/wave_flume.md, Known
 // limits): [!mayfail].
-TEST_CASE("wave flume reduced case B (H/L 0.057 second-order): ISPH against Stokes theory", "[validation][wave-flume][!mayfail]") {
+TEST_CASE("wave flume reduced case B (H/L 0.057 second-order): ISPH against Stokes theory", "[validation][wave-flume][!mayfail][shared-run][run-wave-flume-isph]") {
     check_progressive_case<Isph>("ISPH, reduced case B", 0.12, waves::WaveTheory::second_order, 0.04, 1,
                                  {.height = 0.06, .period = 0.01, .celerity = 0.03, .loss = 0.06, .volume = 0.005});
 }
 
-TEST_CASE("wave flume reduced case B: WCSPH with density diffusion and alpha 0.01", "[validation][wave-flume][!mayfail]") {
+TEST_CASE("wave flume reduced case B: WCSPH with density diffusion and alpha 0.01", "[validation][wave-flume][!mayfail][shared-run][run-wave-flume-wcsph]") {
     check_progressive_case<Wcsph>("WCSPH, reduced case B", 0.12, waves::WaveTheory::second_order, 0.04, 1,
                                   {.height = 0.10, .period = 0.01, .celerity = 0.03, .loss = 0.10, .volume = 0.005});
 }
@@ -150,12 +150,15 @@ TEST_CASE("wave flume case B at dx = 0.01 m: WCSPH", "[.][slow][wave-flume]") {
                                   {.height = 0.03, .period = 0.01, .celerity = 0.02, .loss = 0.10, .volume = 0.005});
 }
 
+namespace {
+
 // Absorption: a flume three wavelengths long closed by a wall, so that the wave the wall reflects
 // comes back to the paddle in phase with the one it makes. The incident amplitude (Goda &
 // Suzuki, gauges at L/2 and 3L/4) before the reflection reaches the gauges, against the same
 // after the paddle has met it and the gauges see its answer: with absorption within 10 %;
-// without it, the re-reflected wave adds to the incident one and it is not.
-TEST_CASE("wave flume: active absorption at the paddle keeps the incident wave", "[validation][wave-flume][!mayfail]") {
+// without it, the re-reflected wave adds to the incident one and it is not. One test case per
+// setting, so that ctest runs the two side by side.
+double incident_change(bool absorbing) {
     const auto p = paddle(0.06, waves::WaveTheory::linear);
     const double L = p.wave.length(), cg = p.wave.group_velocity();
     const shoal::WaveFlumeGeometry g{.length = 3 * L, .depth = depth, .damping_zone = 0};
@@ -163,19 +166,25 @@ TEST_CASE("wave flume: active absorption at the paddle keeps the incident wave",
     const double ramp = p.ramp.periods * period;
     const shoal::AnalysisWindow before{ramp + period + x[1] / cg, (2 * g.length - x[1]) / cg};
     const shoal::AnalysisWindow after{ramp + period + (2 * g.length + x[1]) / cg, (4 * g.length - x[1]) / cg};
-    double change[2] = {0, 0};
-    for (int absorbing = 0; absorbing < 2; ++absorbing) {
-        const auto r = run_flume<Isph>(g, p, absorbing == 1, 0.05, x, after.end);
-        const double a_before = shoal::incident_reflected(p.wave, r.gauges[0], r.gauges[1], before).incident;
-        const double a_after = shoal::incident_reflected(p.wave, r.gauges[0], r.gauges[1], after).incident;
-        change[absorbing] = a_after / a_before - 1;
-        std::printf("wave flume, wall at %.2f m, absorption %s: incident amplitude %.5f m in %.2f-%.2f s, %.5f m in %.2f-%.2f s "
-                    "(change %+.1f %%; limit with absorption 10 %%)\n",
-                    g.length, absorbing ? "on" : "off", a_before, before.start, before.end, a_after, after.start, after.end,
-                    100 * change[absorbing]);
-    }
-    CHECK(std::abs(change[1]) <= 0.10);
-    CHECK(std::abs(change[0]) > 0.10);
+    const auto r = run_flume<Isph>(g, p, absorbing, 0.05, x, after.end);
+    const double a_before = shoal::incident_reflected(p.wave, r.gauges[0], r.gauges[1], before).incident;
+    const double a_after = shoal::incident_reflected(p.wave, r.gauges[0], r.gauges[1], after).incident;
+    const double change = a_after / a_before - 1;
+    std::printf("wave flume, wall at %.2f m, absorption %s: incident amplitude %.5f m in %.2f-%.2f s, %.5f m in %.2f-%.2f s "
+                "(change %+.1f %%; limit 10 %%, %s)\n",
+                g.length, absorbing ? "on" : "off", a_before, before.start, before.end, a_after, after.start, after.end, 100 * change,
+                absorbing ? "at most" : "more than");
+    return change;
+}
+
+}  // namespace
+
+TEST_CASE("wave flume: active absorption at the paddle keeps the incident wave", "[validation][wave-flume][!mayfail][shared-run][run-wave-absorption-on]") {
+    CHECK(std::abs(incident_change(true)) <= 0.10);
+}
+
+TEST_CASE("wave flume: without absorption the re-reflected wave changes the incident one", "[validation][wave-flume][shared-run][run-wave-absorption-off]") {
+    CHECK(std::abs(incident_change(false)) > 0.10);
 }
 
 }  // namespace test_wave_flume

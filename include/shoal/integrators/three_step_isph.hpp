@@ -115,6 +115,11 @@ public:
         /// sweeps of the step's second half then read instead of searching again (bit-identical):
         /// faster for a 32-bit index and one scalar of memory per pair (docs/performance.md).
         bool keep_neighbour_pairs = true;
+        /// beta in r* = r + beta dt V**, the positions at which the pressure is solved. The paper
+        /// takes beta = 1. For an oscillation of frequency omega whose restoring force is read at
+        /// r* (a gravity wave), the step's amplification factor is sqrt(1 - (beta - 1/2)(omega dt)^2),
+        /// so beta = 1 damps it by exp(-pi omega dt / 2) per period; beta = 1/2 is neutral.
+        double predictor_fraction = 1.0;
         void validate() const {
             sph.validate();
             PhaseTable<rheology_type>{rheology, sph.rho0}.validate();
@@ -128,6 +133,7 @@ public:
             validate_damping<Dim>(damping);
             require_in_range("cfl", cfl, 1e-6, 1.0);
             require_in_range("pressure_cfl", pressure_cfl, 1e-6, 1.0);
+            require_in_range("predictor_fraction", predictor_fraction, 0.5, 1.0);
         }
     };
 
@@ -216,7 +222,7 @@ public:
         solve_pressure(p, S_dt, state.step + 1, state.time);
         correct_velocity(p, S_dt);
         // Step 4: r(t+dt) = r(t) + dt/2 (V(t+dt) + V(t)), then shifting; a damping zone, if any.
-        update_positions(p, S_dt);
+        update_positions(p, state.time, dt);
         prescribe_boundaries(p, state.time + dt, dt);
         if constexpr (damping_type::enabled) options_.damping.apply(p, dt);
         state.time += dt;
@@ -331,16 +337,17 @@ private:
         }
     }
 
-    // r* = r(t) + dt V** for fluid; moving walls at their midpoint velocity.
+    // r* = r(t) + beta dt V** for fluid; moving walls at their midpoint velocity over beta dt.
     void predict_positions(particles_type& p, double t, double dt) {
         auto x = p[field::position];
         const auto x_old = p[field::position_old];
         const auto v = p[field::velocity];
-        const auto S_dt = static_cast<Scalar>(dt);
+        const double span = options_.predictor_fraction * dt;
+        const auto S_span = static_cast<Scalar>(span);
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
-            if (weights_.is_fluid[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_dt * v[i]));
+            if (weights_.is_fluid[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + S_span * v[i]));
         });
-        move_rigidly(std::span<const MovingBoundary<Dim, Scalar>>(moving_), hood_.domain(), x, std::span<const vec_type>(x_old), t, dt);
+        move_rigidly(std::span<const MovingBoundary<Dim, Scalar>>(moving_), hood_.domain(), x, std::span<const vec_type>(x_old), t, span);
     }
 
     // rho* at r*. The rest of the step sweeps r* a dozen times: the pairs are kept, and the
@@ -387,7 +394,8 @@ private:
                                                               wall_contact_, std::span<const Scalar>(p[field::mass]));
     }
 
-    void update_positions(particles_type& p, Scalar dt) {
+    void update_positions(particles_type& p, double t, double step) {
+        const auto dt = static_cast<Scalar>(step);
         auto x = p[field::position];
         const auto v = p[field::velocity];
         const auto x_old = p[field::position_old];
@@ -395,6 +403,8 @@ private:
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             if (weights_.is_fluid[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * (v[i] + v_old[i])));
         });
+        if (options_.predictor_fraction != 1.0)
+            move_rigidly(std::span<const MovingBoundary<Dim, Scalar>>(moving_), hood_.domain(), x, std::span<const vec_type>(x_old), t, step);
         if constexpr (shifting_type::enabled)
             if (options_.shifting.active())
                 options_.shifting.apply(hood_, weights_, x, std::span<const vec_type>(v_old), std::span<const std::uint8_t>(p[field::free_surface]),
