@@ -403,8 +403,8 @@ private:
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             if (weights_.is_fluid[i]) x[i] = hood_.domain().wrap(vec_type(x_old[i] + Scalar(0.5) * dt * (v[i] + v_old[i])));
         });
-        if (options_.predictor_fraction != 1.0)
-            move_rigidly(std::span<const MovingBoundary<Dim, Scalar>>(moving_), hood_.domain(), x, std::span<const vec_type>(x_old), t, step);
+        // Moving walls over the whole step (predict_positions took them over beta dt only).
+        move_rigidly(std::span<const MovingBoundary<Dim, Scalar>>(moving_), hood_.domain(), x, std::span<const vec_type>(x_old), t, step);
         if constexpr (shifting_type::enabled)
             if (options_.shifting.active())
                 options_.shifting.apply(hood_, weights_, x, std::span<const vec_type>(v_old), std::span<const std::uint8_t>(p[field::free_surface]),
