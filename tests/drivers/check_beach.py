@@ -10,15 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+from check_report import finish, report
+
 open_beach, seawall, plot, work = sys.argv[1], sys.argv[2], sys.argv[3], Path(sys.argv[4])
 work.mkdir(parents=True, exist_ok=True)
-failures = 0
-
-
-def report(ok, what, detail=""):
-    global failures
-    failures += not ok
-    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
 
 
 bad = [  # (driver, arguments, text the message must contain)
@@ -95,4 +90,4 @@ run = subprocess.run(["/usr/bin/python3", plot, "profiles", str(fig), "0.6", f"{
                       f"{work / 'seawall'}=seawall"], capture_output=True, text=True, timeout=120)
 report(run.returncode == 0 and fig.exists() and fig.read_bytes()[:4] == b"\x89PNG", "plot_beach.py profiles overlay",
        run.stderr.strip()[-300:])
-sys.exit(1 if failures else 0)
+finish()

@@ -21,16 +21,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+from check_report import finish, report
+
 dam_break, open_beach, seawall, channel_flow, work = *sys.argv[1:5], Path(sys.argv[5])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
-failures = 0
-
-
-def report(ok, what, detail=""):
-    global failures
-    failures += not ok
-    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
 
 
 def run(*args):
@@ -95,4 +90,4 @@ for exe in (dam_break, open_beach, seawall, channel_flow):
     ok = (r.returncode == 0 and widest <= 100 and options[:2] == ["--quick", "--out"] and "(default )" not in r.stdout
           and " VALUE" not in r.stdout and "exit codes:" in tail and "outputs in --out:" in tail and tail.count(Path(exe).name + " ") >= 2)
     report(ok, f"{Path(exe).name} --help: {len(lines)} lines, widest {widest} columns, first options {options[:2]}")
-sys.exit(1 if failures else 0)
+finish()

@@ -15,19 +15,12 @@ import sys
 import time
 from pathlib import Path
 
+from check_report import finish, report
+
 open_beach, seawall, dam_break, work = sys.argv[1], sys.argv[2], sys.argv[3], Path(sys.argv[4])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 common = ["--quick", "--t-end", "0.8", "--vtu-every", "0.4", "--no-pictures", "--threads", "1"]
-failures = 0
-
-
-def report(ok, what, detail=""):
-    global failures
-    failures += not ok
-    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
-
-
 
 
 def stop_and_restart(label, exe, args, files, every, sig, code, progress_file):
@@ -107,4 +100,4 @@ report(run.returncode == 2 and "--restart" in run.stderr and not fresh.exists(),
 run = subprocess.run([open_beach, *common, "--out", str(fresh), "--restart", str(work / "none.bin")], capture_output=True,
                      text=True, timeout=300)
 report(run.returncode == 2 and "--restart" in run.stderr and not fresh.exists(), "a missing checkpoint", run.stderr.strip())
-sys.exit(1 if failures else 0)
+finish()

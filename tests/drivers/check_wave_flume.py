@@ -17,16 +17,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+from check_report import finish, report
+
 program, work = sys.argv[1], Path(sys.argv[2])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
-failures = 0
-
-
-def report(ok, what, detail=""):
-    global failures
-    failures += not ok
-    print(f"{'ok  ' if ok else 'FAIL'} {what}  {detail}")
 
 
 out = work / "quick"
@@ -61,4 +56,4 @@ for args, option in [(["--gauges", "2,x"], "--gauges"), (["--length", "10", "--d
     report(r.returncode == 2 and option in r.stderr and not folder.exists(), f"{' '.join(args)}: exit 2 naming {option}, nothing written",
            r.stderr.strip()[-200:])
 
-sys.exit(1 if failures else 0)
+finish()
