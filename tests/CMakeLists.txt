@@ -28,7 +28,7 @@ shoal_add_test_suite(test_scenes boundary/test_damping_zone.cpp boundary/test_wa
 shoal_add_test_suite(test_integrators integrators/test_compositions.cpp integrators/test_isph_components.cpp integrators/test_reproducibility.cpp integrators/test_failure_diagnostics.cpp
                      integrators/test_wall_contact.cpp integrators/test_outflow.cpp integrators/test_shifting.cpp pressure/test_multigrid.cpp
                      pressure/test_gmres.cpp pressure/test_symmetric_pattern_lu.cpp)
-shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp operators/test_shear_rate.cpp)
+shoal_add_test_suite(test_rheology rheology/test_laws.cpp rheology/test_phases.cpp rheology/test_frictional_yield.cpp operators/test_shear_rate.cpp)
 shoal_add_test_suite(test_io io/test_checkpoint.cpp io/test_cli.cpp)
 target_link_libraries(test_io PRIVATE shoal_driver_cli)  # test_cli.cpp: the drivers' command line (examples/driver_cli.hpp)
 
@@ -37,7 +37,7 @@ target_link_libraries(test_io PRIVATE shoal_driver_cli)  # test_cli.cpp: the dri
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
     validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp validation/test_wave_flume.cpp
-    validation/test_standing_wave.cpp)
+    validation/test_standing_wave.cpp validation/test_sand_slope.cpp validation/test_sand_creep.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()

@@ -15,6 +15,8 @@
 #include "shoal/pressure/concepts.hpp"
 #include "shoal/pressure/jacobi_relaxation.hpp"
 #include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/frictional_yield.hpp"
+#include "shoal/scenes/lattice.hpp"
 #include "shoal/scenes/beach_flume.hpp"
 
 // One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).
@@ -93,6 +95,77 @@ TEST_CASE("A composition that restates one policy builds a solver that runs with
     CHECK_NOTHROW(o.validate());
     CHECK(std::string(Solver::name) == "isph");
     CHECK(Solver::Options{}.laplacian.only_near_surface == ThreeStepISPH<2>::Options{}.laplacian.only_near_surface);
+}
+
+namespace {
+// A still dry sand block (frictional yield law) in a box: 20 steps of either solver.
+template <class Solver>
+void still_sand_block() {
+    using V = shoal::Vec<double, 2>;
+    constexpr double dx = 0.02, rho = 1600;
+    typename Solver::Options o;
+    o.sph.dx = dx;
+    o.sph.rho0 = rho;
+    if constexpr (requires { o.max_velocity; }) {
+        o.max_velocity = 2.0;
+        o.rheology.regularisation.factor = 1e3;  // WCSPH's explicit viscous step: a cap of 1e3 mu_B keeps dt affordable
+    }
+    typename Solver::state_type state;
+    auto& p = state.particles;
+    const double mass = shoal::lattice_mass<typename Solver::kernel_type>(dx, o.sph.h(), rho);
+    const std::size_t fluid = shoal::add_fluid_block(p, V(0, 0), V(0.2, 0.1), dx, rho, 0, mass);
+    for (std::size_t i = 0; i < fluid; ++i) p[shoal::field::pressure][i] = rho * 9.81 * (0.1 - p[shoal::field::position][i][1]);
+    shoal::add_wall_box(p, V(0, 0), V(0.2, 0.15), dx, shoal::wall_layers_for<typename Solver::kernel_type>(o.sph.h_over_dx), rho, true, mass);
+    Solver solver(o);
+    for (int k = 0; k < 20; ++k) solver.step(state, std::min(solver.limits(state).smallest(), 1e-3));
+    double fastest = 0;
+    for (std::size_t i = 0; i < fluid; ++i) {
+        REQUIRE(p[shoal::field::position][i].allFinite());
+        fastest = std::max(fastest, static_cast<double>(p[shoal::field::velocity][i].norm()));
+    }
+    CHECK(fastest < 0.05);  // a still block stays still (g dt over the 20 steps is 0.2 m/s)
+}
+}  // namespace
+
+struct IsphSand : shoal::isph::Consistent {
+    using rheology = shoal::FrictionalYield<>;
+    using viscous = shoal::ImplicitMorrisViscosity;
+};
+struct WcsphSand : shoal::wcsph::Standard {
+    using rheology = shoal::FrictionalYield<>;
+};
+
+TEST_CASE("a pressure-dependent law (frictional yield) composes with both solvers and a still block stays still", "[composition][yield]") {
+    static_assert(shoal::pressure_dependent_v<ThreeStepISPH<2, double, IsphSand>::rheology_type>);
+    still_sand_block<ThreeStepISPH<2, double, IsphSand>>();
+    using Wcsph = shoal::WCSPH<2, double, WcsphSand>;
+    static_assert(shoal::pressure_dependent_v<WcsphSand::rheology>);
+    still_sand_block<Wcsph>();
+}
+
+TEST_CASE("the Shepard-mean pressure a pressure-dependent law reads: a linear field is kept inside, a surface particle gets its layer's",
+          "[composition][yield]") {
+    using V = shoal::Vec<double, 2>;
+    using Solver = ThreeStepISPH<2, double, IsphSand>;
+    constexpr double dx = 0.02;
+    Solver::Options o;
+    o.sph.dx = dx;
+    Solver::state_type state;
+    auto& p = state.particles;
+    shoal::add_fluid_block(p, V(0, 0), V(0.4, 0.2), dx, 1000.0);
+    shoal::Neighbourhood<2, double, Solver::kernel_type, Solver::search_type> hood(o.sph.h(), {});
+    hood.update(p[shoal::field::position]);
+    std::vector<double> rho(p.size(), 1000.0), mean(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[shoal::field::pressure][i] = 1000 * 9.81 * (0.2 - p[shoal::field::position][i][1]);
+    const auto top = p.size() - 1;  // the last lattice point: the top row
+    p[shoal::field::pressure][top] = 0;  // an ISPH free-surface particle
+    shoal::mean_fluid_pressure(hood, p, std::span<const double>(rho), std::span<double>(mean));
+    // At the block's centre, far from every edge, the mean of a linear field is the field.
+    std::size_t centre = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if ((p[shoal::field::position][i] - V(0.21, 0.11)).norm() < 1e-9) centre = i;
+    CHECK(std::abs(mean[centre] - p[shoal::field::pressure][centre]) < 1e-6 * p[shoal::field::pressure][centre]);
+    CHECK(mean[top] > 0);  // the surface particle's P = 0 is lifted to its layer's pressure
 }
 
 }  // namespace test_compositions

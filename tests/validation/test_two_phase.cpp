@@ -10,11 +10,13 @@
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
+#include <vector>
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/rheology/bingham.hpp"
 #include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/frictional_yield.hpp"
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/lattice.hpp"
@@ -233,6 +235,87 @@ TEST_CASE("Two-phase tank at the extremes: density ratio up to 1:3", "[validatio
         const auto i = settle<Isph>(water_over_sand<Isph>(0.01, 1000, sand_density), 0.1, 0.05, 0.05, 0, 200);
         print(what, i);
         check_stable(i);
+    }
+}
+
+namespace {
+using WaterYield = shoal::Phases<shoal::Newtonian, shoal::FrictionalYield<>>;
+struct IsphWaterYield : IsphWaterSandImplicit {
+    using rheology = WaterYield;
+};
+struct WcsphWaterYield : WcsphWaterSand {
+    using rheology = WaterYield;
+};
+struct YieldCorner {
+    double phi, cohesion, factor, sand_density;
+};
+// The corners of the frictional yield law's parameter box (phi 0-45 degrees, c 0-1e4 Pa, the
+// regularisation 1e3-1e6 mu_B at rest, sand 1500-2700 kg/m^3), pore water to the water's surface.
+const YieldCorner yield_corners[] = {{0, 0, 1e6, 1500}, {45, 0, 1e6, 2700}, {45, 1e4, 1e6, 1500}, {0, 1e4, 1e3, 2700}, {32, 0, 1e3, 2000}};
+
+template <class Solver>
+typename Solver::Options water_over_yield_sand(const YieldCorner& c) {
+    auto o = water_over_sand<Solver>(0.01);
+    shoal::FrictionalYield<> sand;
+    sand.friction_angle = c.phi;
+    sand.cohesion = c.cohesion;
+    sand.regularisation.factor = c.factor;
+    sand.pore = {.level = 0.1, .water_density = rho_w, .gravity = g};
+    o.rheology = WaterYield{{shoal::Newtonian{1e-3}, rho_w}, {sand, c.sand_density}};
+    return o;
+}
+
+struct YieldRuns {
+    std::vector<TwoPhaseErrors> isph, wcsph;
+};
+
+// Each corner run once by both solvers (one process: the group's test cases share it).
+const YieldRuns& yield_runs() {
+    static const YieldRuns runs = [] {
+        using Isph = shoal::ThreeStepISPH<2, double, IsphWaterYield>;
+        using Wcsph = shoal::WCSPH<2, double, WcsphWaterYield>;
+        YieldRuns r;
+        for (const auto& c : yield_corners) {
+            char what[200];
+            std::snprintf(what, sizeof what, "ISPH small tank, yield law phi %g c %g Pa F %g sand %g kg/m^3", c.phi, c.cohesion,
+                          c.factor, c.sand_density);
+            r.isph.push_back(settle<Isph>(water_over_yield_sand<Isph>(c), 0.1, 0.05, 0.05, 0, 500));
+            print(what, r.isph.back());
+            std::snprintf(what, sizeof what, "WCSPH small tank, yield law phi %g c %g Pa F %g sand %g kg/m^3", c.phi, c.cohesion,
+                          c.factor, c.sand_density);
+            r.wcsph.push_back(settle<Wcsph>(water_over_yield_sand<Wcsph>(c), 0.1, 0.05, 0.05, 0, 2000));
+            print(what, r.wcsph.back());
+        }
+        return r;
+    }();
+    return runs;
+}
+}  // namespace
+
+// Stability over the frictional yield law's parameter box, in the small tank (0.05 m of sand
+// under 0.05 m of water): ISPH with the implicit viscous step for 500 steps of the adaptive dt,
+// WCSPH for 2000 steps (its explicit viscous step at 1e6 mu_B takes dt = 3e-7 s). Every value
+// finite in both; with WCSPH nothing across the interface and the sand's top row within dx/10.
+// Particle masses are constant in both solvers: mass is conserved exactly.
+TEST_CASE("Two-phase tank at the extremes: the frictional yield law over phi 0-45, c 0-1e4 Pa, 1e3-1e6 mu_B, sand 1500-2700 kg/m^3",
+          "[validation][two-phase][extremes][yield][shared-run][run-yield-extremes]") {
+    const auto& r = yield_runs();
+    for (std::size_t k = 0; k < r.isph.size(); ++k) {
+        CHECK(r.isph[k].finite);
+        CHECK(r.wcsph[k].finite);
+        CHECK(r.wcsph[k].crossed == 0);
+        CHECK(r.wcsph[k].sand_top_shift < 0.1);
+    }
+}
+
+// Not met: with ISPH's implicit viscous step the interface moves within the 500 steps (measured:
+// the sand's top row 0.57 to 2.7 dx, 6 to 62 particles across, except at phi = c = 0, where the
+// law is its yielded 0.1 Pa s). The same step with the Cross law at 1e5 mu_B drifts too (above).
+TEST_CASE("Two-phase tank at the extremes: the frictional yield law on ISPH keeps the interface (not met)",
+          "[validation][two-phase][extremes][yield][!mayfail][shared-run][run-yield-extremes]") {
+    for (const auto& e : yield_runs().isph) {
+        CHECK(e.crossed == 0);
+        CHECK(e.sand_top_shift < 0.1);
     }
 }
 

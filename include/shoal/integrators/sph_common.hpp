@@ -464,6 +464,34 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
     });
 }
 
+/// \brief The pressure a pressure-dependent viscosity law reads at each fluid particle: the
+/// Shepard mean over its fluid neighbours and itself,
+/// \f$ \bar P_i = \sum_j (m_j/\rho_j) P_j W_{ij} / \sum_j (m_j/\rho_j) W_{ij} \f$. ISPH puts its Dirichlet
+/// P = 0 on the free-surface particles themselves, half a spacing below the surface; the mean
+/// gives them the pressure of the layer they sit in, so that the surface layer of a sand keeps
+/// its frictional strength (and a weakly compressible pressure's noise is smoothed).
+template <class Hood, class P, class Scalar>
+void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const Scalar> rho, std::span<Scalar> out) {
+    const auto kind = particles[field::kind];
+    const auto pressure = particles[field::pressure];
+    const auto mass = particles[field::mass];
+    const Scalar w0 = hood.W(Scalar(0));
+    Hood::parallel_for(particles.size(), [&](std::size_t i) {
+        if (kind[i] != ParticleKind::fluid) {
+            out[i] = pressure[i];
+            return;
+        }
+        Scalar wsum = w0 * mass[i] / rho[i], psum = wsum * pressure[i];
+        hood.for_each_neighbour_r2(i, [&](std::size_t j, const auto&, Scalar r2) {
+            if (kind[j] != ParticleKind::fluid) return;
+            const Scalar w = hood.W(std::sqrt(r2)) * mass[j] / rho[j];
+            wsum += w;
+            psum += w * pressure[j];
+        });
+        out[i] = psum / wsum;
+    });
+}
+
 /// \brief No-slip ghost velocities \f$ 2 u_w - \sum_f v_f W_{wf} / \sum_f W_{wf} \f$ (as in
 /// update_wall_state) from the velocities `v` (fluid and wall), for a term that needs them at
 /// other velocities than the particles' current ones; u_w where no fluid is near.

@@ -315,7 +315,18 @@ private:
         }
         const auto table = phases();
         const auto phase = p[field::phase];
-        auto mu_of = [&](std::size_t i, Scalar gamma_dot) { return table.viscosity(phase[i], gamma_dot); };
+        // A pressure-dependent law (a yield stress c + p' tan(phi)) reads the last step's pressure
+        // P(t), as its Shepard mean (mean_fluid_pressure), and the height of r(t).
+        if constexpr (pressure_dependent_v<rheology_type>) {
+            yield_pressure_.resize(n);
+            mean_fluid_pressure(hood_, p, std::span<const Scalar>(p[field::density]), std::span<Scalar>(yield_pressure_));
+        }
+        auto mu_of = [&](std::size_t i, Scalar gamma_dot) {
+            if constexpr (pressure_dependent_v<rheology_type>)
+                return table.viscosity(phase[i], gamma_dot, yield_pressure_[i], p[field::position][i][Dim - 1]);
+            else
+                return table.viscosity(phase[i], gamma_dot);
+        };
         auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
             return interphase_viscosity_sum(mu_i, mu_j, !multiphase || phase[i] == phase[j]);
         };
@@ -424,6 +435,7 @@ private:
     bool initialised_ = false;
     std::vector<Scalar> divergence_, position_divergence_;
     std::vector<vec_type> scratch_, viscous_velocity_;
+    std::vector<Scalar> yield_pressure_;  // the Shepard-mean pressure a pressure-dependent law reads
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<unsigned char> wall_contact_;
     std::size_t last_wall_contacts_ = 0;

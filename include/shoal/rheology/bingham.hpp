@@ -6,7 +6,10 @@
 /// regularisations keep it finite:
 /// - BiViscous: \f$ \mu_{eff} = \min(\mu_B + \tau_B/\dot\gamma,\ \mu_{max}) \f$ (O'Donovan & Tanner 1984);
 /// - Papanastasiou: \f$ \mu_{eff} = \mu_B + \tau_B\,(1 - e^{-m\dot\gamma})/\dot\gamma \f$ (Papanastasiou
-///   1987, J. Rheol. 31), which tends to \f$ \mu_B + m\,\tau_B \f$ at rest.
+///   1987, J. Rheol. 31), which tends to \f$ \mu_B + m\,\tau_B \f$ at rest;
+/// - CrossForm: the seed paper's eq. 12, \f$ \mu_{eff} = \mu_B + (F\mu_B - \mu_B)/(1 + F\mu_B\dot\gamma/\tau_B) \f$,
+///   a Cross law (rheology/cross.hpp) with mu_0 = F mu_B and K = mu_0/tau_B, which tends to
+///   \f$ \mu_B + \tau_B/\dot\gamma \f$ at high shear.
 
 #include <cmath>
 
@@ -45,6 +48,21 @@ struct Papanastasiou {
         return mu_b + tau_b * mm * factor;
     }
     [[nodiscard]] double max_viscosity(double mu_b, double tau_b) const { return mu_b + tau_b * m; }
+};
+
+/// \brief The seed paper's Cross form of the Bingham law (eq. 12) with zero-shear viscosity F mu_B.
+struct CrossForm {
+    double factor = 1000.0;  ///< F: mu_0 = F mu_B (the paper: 1000)
+    void validate(double /*mu_b*/) const {
+        if (!(std::isfinite(factor) && factor >= 1)) throw_invalid("cross factor", factor, "finite and >= 1");
+    }
+    template <class S>
+    [[nodiscard]] S viscosity(S mu_b, S tau_b, S gamma_dot) const {
+        if (tau_b == S(0)) return mu_b;  // no yield stress: Newtonian, at rest too
+        const S mu0 = static_cast<S>(factor) * mu_b, k = mu0 / tau_b;  // Cross::paper's K = mu_0 / tau_B
+        return mu_b + (mu0 - mu_b) / (S(1) + k * gamma_dot);
+    }
+    [[nodiscard]] double max_viscosity(double mu_b, double /*tau_b*/) const { return factor * mu_b; }
 };
 
 /// \brief Bingham law with plastic viscosity mu_B and yield stress tau_B, regularised by `Reg`.

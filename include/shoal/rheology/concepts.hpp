@@ -9,6 +9,11 @@
 ///   time-step limit \f$ 0.125 h^2 \rho/\mu_{max} \f$ uses it);
 /// - `validate()`: throws shoal::invalid_argument naming a bad parameter, its value and the range;
 /// - `is_newtonian`: true only for a constant viscosity (lets solvers skip the shear rate).
+///
+/// A pressure-dependent law (PressureDependentRheology, e.g. FrictionalYield) also has
+/// `viscosity(gamma_dot, pressure, height)`: the solvers pass each particle's pressure and its
+/// last coordinate (the height against gravity); `viscosity(gamma_dot)` is then its value with
+/// no confining pressure.
 
 #include <concepts>
 
@@ -21,5 +26,19 @@ concept Rheology = requires(const L law, double gamma_dot) {
     law.validate();
     { L::is_newtonian } -> std::convertible_to<bool>;
 };
+
+template <class L>
+concept PressureDependentRheology = Rheology<L> && requires(const L law, double gamma_dot, double pressure, double height) {
+    { law.viscosity(gamma_dot, pressure, height) } -> std::convertible_to<double>;
+};
+
+/// \brief mu_eff of `law` at a particle: with its pressure and height where the law uses them.
+template <Rheology L, class S>
+[[nodiscard]] S law_viscosity(const L& law, S gamma_dot, S pressure, S height) {
+    if constexpr (PressureDependentRheology<L>)
+        return law.viscosity(gamma_dot, pressure, height);
+    else
+        return law.viscosity(gamma_dot);
+}
 
 }  // namespace shoal

@@ -87,6 +87,13 @@ struct Phases {
         visit(k, [&](const auto& phase) { out = phase.law.viscosity(gamma_dot); });
         return out;
     }
+    /// \brief The same for a particle at total pressure p and height z (pressure-dependent laws use them).
+    template <class S>
+    [[nodiscard]] S viscosity(std::size_t k, S gamma_dot, S pressure, S height) const {
+        S out = 0;
+        visit(k, [&](const auto& phase) { out = law_viscosity(phase.law, gamma_dot, pressure, height); });
+        return out;
+    }
     /// \brief The largest viscosity any phase can take.
     [[nodiscard]] double max_viscosity() const {
         return std::apply([](const auto&... p) { return std::max({p.law.max_viscosity()...}); }, phases);
@@ -131,6 +138,13 @@ inline constexpr bool is_phases_v<Phases<Laws...>> = true;
 template <class R>
 concept SolverRheology = Rheology<R> || is_phases_v<R>;
 
+/// \brief Whether a solver's `Rheology` parameter (one law or any law of a `Phases` list) depends
+/// on the pressure: the solvers then pass each particle's pressure and height to it.
+template <class R>
+inline constexpr bool pressure_dependent_v = PressureDependentRheology<R>;
+template <class... Laws>
+inline constexpr bool pressure_dependent_v<Phases<Laws...>> = (PressureDependentRheology<Laws> || ...);
+
 /// \brief How many phases a solver's `Rheology` parameter describes (1 for a single law).
 template <class R>
 inline constexpr std::size_t phase_count_v = [] {
@@ -160,6 +174,13 @@ struct PhaseTable {
             return rheology.viscosity(k, gamma_dot);
         else
             return rheology.viscosity(gamma_dot);
+    }
+    template <class S>
+    [[nodiscard]] S viscosity(std::uint8_t k, S gamma_dot, S pressure, S height) const {
+        if constexpr (is_phases_v<R>)
+            return rheology.viscosity(k, gamma_dot, pressure, height);
+        else
+            return law_viscosity(rheology, gamma_dot, pressure, height);
     }
     /// \brief The explicit viscous limit over every phase.
     [[nodiscard]] double viscous_limit(double h) const {
