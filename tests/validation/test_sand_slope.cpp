@@ -104,7 +104,7 @@ SlopeRun slope(double theta_deg) {
 // strength p' tan(phi). Diffusing V(t) and adding g dt after the solve keeps the pressure but
 // lets the projection of g dt through every step; splitting off the last step's pressure
 // gradient drifts through the approximate projection; an incremental pressure correction (the
-// PPE solved for P(t + dt) - P(t)) in its direct form is unstable here (docs/sand.md).
+// PPE solved for P(t + dt) - P(t)) in its direct form does not hold it either (docs/sand.md).
 TEST_CASE("sand slope below the angle of repose holds: 25 degrees with phi = 32, surface change < dx/4 over 5 s (not met)",
           "[validation][rheology][yield][sand-slope][!mayfail]") {
     const auto r = slope(25);
