@@ -28,7 +28,7 @@
 namespace beach {
 
 struct Options : examples::RunControl {
-    std::string solver = "wcsph", out, gauges = "2,4,6,8,10";
+    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", sand_law = "paper";
     shoal::BeachGeometry geometry{};
     shoal::BeachMaterials materials{};
     double wave_amplitude = 1.0, wave_period = 1.0;  // wave-maker velocity u(t) = A sin(2 pi t / T)
@@ -207,9 +207,21 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .text("out", opt.out, "FOLDER", "output folder, created if absent")
         .choice("solver", opt.solver, "wcsph (the validated two-phase path) or isph (the validated composition, experimental here)",
                 {"wcsph", "isph"})
-        .number("tau-b", m.tau_b, "PASCALS", "sand yield stress tau_B (250 rippled, 750 smooth beach)", 1e-6, 1e6)
-        .number("mu-b", m.mu_b, "PASCAL_SECONDS", "sand plastic viscosity mu_B", 1e-9, 1e4)
-        .number("cross-factor", m.cross_factor, "NUMBER", "Cross zero-shear viscosity mu_0 = factor mu_B (the paper: 1000)", 1.0, 1e8)
+        .choice("sand-law", opt.sand_law,
+                "paper: the paper's Cross law (eq. 12; no yield surface, so the bed creeps); yield: the frictional yield law "
+                "c + p' tan(phi) over mu_B, pore water hydrostatic to --depth (docs/sand.md)",
+                {"paper", "yield"})
+        .number("tau-b", m.tau_b, "PASCALS", "paper law: sand yield stress tau_B (250 rippled, 750 smooth beach); not used by yield", 1e-6,
+                1e6)
+        .number("mu-b", m.mu_b, "PASCAL_SECONDS", "sand plastic viscosity mu_B (both laws)", 1e-9, 1e4)
+        .number("cross-factor", m.cross_factor, "NUMBER", "paper law: zero-shear viscosity mu_0 = factor mu_B (the paper: 1000)", 1.0,
+                1e8)
+        .number("friction-angle", m.friction_angle, "DEGREES", "yield law: the sand's friction angle phi", 0.0, 80.0)
+        .number("cohesion", m.cohesion, "PASCALS", "yield law: the sand's cohesion c", 0.0, 1e6)
+        .number("yield-viscosity-factor", m.yield_factor, "NUMBER",
+                "yield law: viscosity at rest = factor mu_B; the drivers' explicit viscous step takes dt <= "
+                "0.125 h^2 rho / (factor mu_B), 7e-6 s at dx 0.04 m and the default 1e6",
+                1.0, 1e8)
         .number("sand-density", m.sand_density, "KG_PER_M3", "sand density", 1.0, 1e5)
         .number("wave-amplitude", opt.wave_amplitude, "METRES_PER_SECOND", "wave-maker velocity amplitude", 0.0, 100.0)
         .number("wave-period", opt.wave_period, "SECONDS", "wave-maker period", 1e-3, 1e3)
@@ -243,6 +255,7 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
                "summary line on stderr",
                {std::string(program) + " --quick", std::string(program) + " --tau-b 750 --threads 2 --out smooth_beach"});
     if (!cli.parse(argc, argv)) return false;
+    m.sand_law = opt.sand_law == "yield" ? shoal::SandLaw::yield : shoal::SandLaw::paper;
     opt.run_config = cli.config_text();
     return true;
 }

@@ -39,6 +39,10 @@ bad = [  # (driver, arguments, text the message must contain)
     (open_beach, ["--wave-height", "0"], "--wave-height"),
     (open_beach, ["--wave-theory", "cnoidal"], "--wave-theory"),
     (open_beach, ["--ramp-periods", "-1"], "--ramp-periods"),
+    (open_beach, ["--sand-law", "mud"], "--sand-law"),
+    (open_beach, ["--friction-angle", "90"], "--friction-angle"),
+    (open_beach, ["--cohesion", "-1"], "--cohesion"),
+    (open_beach, ["--yield-viscosity-factor", "0.5"], "--yield-viscosity-factor"),
 ]
 for k, (exe, args, needle) in enumerate(bad):
     out = work / f"bad_{k}"
@@ -84,6 +88,22 @@ report(run.returncode == 0 and rest.returncode == 0 and moving > 2 * at_rest and
        and "wave-height = 0.10000000000000001" in (waves / "run.toml").read_text(),
        f"open_beach --wave-height 0.1: swing at 1.5 m over t = 2-4 s {moving:.4f} m, with the piston at rest {at_rest:.4f} m",
        (run.stderr + rest.stderr).strip()[-200:])
+
+# --sand-law yield: the frictional yield law holds the still beach where the paper's Cross law
+# creeps (its RMS profile change at t = 0.2 s at most half the paper law's; docs/sand.md).
+def last_rms_change(out):
+    rows = (out / "metrics.csv").read_text().splitlines()[1:] if (out / "metrics.csv").exists() else []
+    return float(rows[-1].split(",")[5]) if rows else float("nan")
+
+
+still_args = ["--quick", "--wave-amplitude", "0", "--t-end", "0.2", "--no-pictures", "--threads", "1"]
+paper_law, yield_law = work / "still_paper", work / "still_yield"
+runs = [subprocess.run([open_beach, *still_args, *law, "--out", str(out)], capture_output=True, text=True, timeout=300)
+        for law, out in (([], paper_law), (["--sand-law", "yield"], yield_law))]
+creep, held = last_rms_change(paper_law), last_rms_change(yield_law)
+report(all(r.returncode == 0 for r in runs) and held <= 0.5 * creep and 'sand-law = "yield"' in (yield_law / "run.toml").read_text(),
+       f"open_beach --sand-law yield at rest: RMS profile change at 0.2 s {held:.2e} m, the paper's law {creep:.2e} m",
+       "".join(r.stderr for r in runs).strip()[-300:])
 
 fig = work / "profiles.png"
 run = subprocess.run(["/usr/bin/python3", plot, "profiles", str(fig), "0.6", f"{work / 'open_beach'}=open",

@@ -318,8 +318,10 @@ private:
         // A pressure-dependent law (a yield stress c + p' tan(phi)) reads the last step's pressure
         // P(t), as its Shepard mean (mean_fluid_pressure), and the height of r(t).
         if constexpr (pressure_dependent_v<rheology_type>) {
-            yield_pressure_.resize(n);
-            mean_fluid_pressure(hood_, p, std::span<const Scalar>(p[field::density]), std::span<Scalar>(yield_pressure_));
+            // A law that does not read it now (phi = 0) is given 0.
+            yield_pressure_.assign(n, Scalar(0));
+            if (table.reads_pressure())
+                mean_fluid_pressure(hood_, p, std::span<const Scalar>(p[field::density]), std::span<Scalar>(yield_pressure_));
         }
         auto mu_of = [&](std::size_t i, Scalar gamma_dot) {
             if constexpr (pressure_dependent_v<rheology_type>)

@@ -403,8 +403,10 @@ private:
             rho[w] = density_of(P[w]);
         });
         if constexpr (pressure_dependent_v<Rheology>) {
-            yield_pressure_.resize(n);
-            mean_fluid_pressure(hood_, p, std::span<const Scalar>(rho), std::span<Scalar>(yield_pressure_));
+            // A law that does not read it now (phi = 0) is given 0.
+            yield_pressure_.assign(n, Scalar(0));
+            if (PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.reads_pressure())
+                mean_fluid_pressure(hood_, p, std::span<const Scalar>(rho), std::span<Scalar>(yield_pressure_));
         }
         inv_rho_.resize(n);
         p_over_rho2_.resize(n);

@@ -32,6 +32,18 @@ concept PressureDependentRheology = Rheology<L> && requires(const L law, double 
     { law.viscosity(gamma_dot, pressure, height) } -> std::convertible_to<double>;
 };
 
+/// \brief Whether `law` reads the pressure with its present parameters (a pressure-dependent
+/// law may say it does not, `reads_pressure()`, e.g. a friction angle of 0).
+template <Rheology L>
+[[nodiscard]] bool law_reads_pressure(const L& law) {
+    if constexpr (!PressureDependentRheology<L>)
+        return false;
+    else if constexpr (requires { law.reads_pressure(); })
+        return law.reads_pressure();
+    else
+        return true;
+}
+
 /// \brief mu_eff of `law` at a particle: with its pressure and height where the law uses them.
 template <Rheology L, class S>
 [[nodiscard]] S law_viscosity(const L& law, S gamma_dot, S pressure, S height) {

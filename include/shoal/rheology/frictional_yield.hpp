@@ -100,6 +100,9 @@ struct FrictionalYield {
     [[nodiscard]] S viscosity(S gamma_dot) const {
         return capped(regularisation.viscosity(yielded.viscosity(gamma_dot), static_cast<S>(cohesion), gamma_dot));
     }
+    /// \brief Whether the pressure changes mu_eff (phi > 0): the solvers skip the pressure's
+    /// Shepard mean otherwise (phi = 0 is a Bingham law in c, the paper's law among them).
+    [[nodiscard]] bool reads_pressure() const { return friction_angle != 0; }
     [[nodiscard]] double max_viscosity() const {
         return std::min(viscosity_cap, regularisation.max_viscosity(yielded.max_viscosity(), std::numeric_limits<double>::infinity()));
     }

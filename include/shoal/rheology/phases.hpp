@@ -94,6 +94,10 @@ struct Phases {
         visit(k, [&](const auto& phase) { out = law_viscosity(phase.law, gamma_dot, pressure, height); });
         return out;
     }
+    /// \brief Whether any phase's law reads the pressure (law_reads_pressure).
+    [[nodiscard]] bool reads_pressure() const {
+        return std::apply([](const auto&... p) { return (law_reads_pressure(p.law) || ...); }, phases);
+    }
     /// \brief The largest viscosity any phase can take.
     [[nodiscard]] double max_viscosity() const {
         return std::apply([](const auto&... p) { return std::max({p.law.max_viscosity()...}); }, phases);
@@ -181,6 +185,13 @@ struct PhaseTable {
             return rheology.viscosity(k, gamma_dot, pressure, height);
         else
             return law_viscosity(rheology, gamma_dot, pressure, height);
+    }
+    /// \brief Whether the solver must pass pressures to the laws (any law reads them).
+    [[nodiscard]] bool reads_pressure() const {
+        if constexpr (is_phases_v<R>)
+            return rheology.reads_pressure();
+        else
+            return law_reads_pressure(rheology);
     }
     /// \brief The explicit viscous limit over every phase.
     [[nodiscard]] double viscous_limit(double h) const {

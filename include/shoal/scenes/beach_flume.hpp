@@ -14,6 +14,7 @@
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/rheology/cross.hpp"
+#include "shoal/rheology/frictional_yield.hpp"
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/beach.hpp"
@@ -23,8 +24,14 @@
 
 namespace shoal {
 
-/// Water (phase 0, Newtonian) and sand (phase 1, the paper's Cross law, eq. 12).
-using WaterSand = Phases<Newtonian, Cross>;
+/// The beach's sand: the frictional yield law in the paper's Cross form (rheology/frictional_yield.hpp),
+/// which with phi = 0 and c = tau_B is the paper's eq. 12 bit for bit.
+using BeachSand = FrictionalYield<Newtonian, CrossForm>;
+/// Water (phase 0, Newtonian) and sand (phase 1, BeachSand).
+using WaterSand = Phases<Newtonian, BeachSand>;
+
+/// \brief Which sand law a beach uses: the paper's Cross law (eq. 12), or the frictional yield law.
+enum class SandLaw { paper, yield };
 
 /// \brief The two materials of the flume (the paper's values; sand density our assumption).
 struct BeachMaterials {
@@ -32,18 +39,39 @@ struct BeachMaterials {
     double water_viscosity = 1e-3;     ///< Pa s
     double sand_density = default_sand_density;  ///< kg/m^3 (saturated sand; the paper is silent)
     double mu_b = 0.1;                 ///< Cross/Bingham plastic viscosity mu_B, Pa s
-    double tau_b = 250;                ///< yield stress tau_B, Pa (250: rippled beach, 750: smooth)
-    double cross_factor = 1000;        ///< mu_0 = factor mu_B (the paper: 1000)
+    double tau_b = 250;                ///< the paper's law: yield stress tau_B, Pa (250: rippled beach, 750: smooth)
+    double cross_factor = 1000;        ///< the paper's law: mu_0 = factor mu_B (the paper: 1000)
+    SandLaw sand_law = SandLaw::paper;
+    double friction_angle = 32;        ///< yield law: phi, degrees
+    double cohesion = 0;               ///< yield law: c, Pa
+    double yield_factor = 1e6;         ///< yield law: viscosity at rest = factor mu_B
 
     void validate() const {
         require_positive("water density", water_density);
         require_positive("water viscosity", water_viscosity);
         require_positive("sand density", sand_density);
         (void)Cross::paper(mu_b, tau_b, cross_factor);  // validates mu_B, tau_B, the factor
+        sand(0.0, 9.81).validate();
     }
-    [[nodiscard]] WaterSand phases() const {
+    /// \brief The sand's law; the yield law's pore water stands at `still_level` (m) under gravity g.
+    [[nodiscard]] BeachSand sand(double still_level, double gravity) const {
+        BeachSand law;
+        law.yielded = Newtonian{mu_b};
+        if (sand_law == SandLaw::paper) {  // Cross::paper(mu_b, tau_b, cross_factor)
+            law.friction_angle = 0;
+            law.cohesion = tau_b;
+            law.regularisation.factor = cross_factor;
+        } else {
+            law.friction_angle = friction_angle;
+            law.cohesion = cohesion;
+            law.regularisation.factor = yield_factor;
+            law.pore = {.level = still_level, .water_density = water_density, .gravity = gravity};
+        }
+        return law;
+    }
+    [[nodiscard]] WaterSand phases(double still_level, double gravity) const {
         validate();
-        return WaterSand{{Newtonian{water_viscosity}, water_density}, {Cross::paper(mu_b, tau_b, cross_factor), sand_density}};
+        return WaterSand{{Newtonian{water_viscosity}, water_density}, {sand(still_level, gravity), sand_density}};
     }
 };
 
@@ -70,7 +98,7 @@ public:
                std::function<vec_type(double)> piston_velocity, Options options)
         : geometry_((geometry.validate(), geometry)),
           materials_((materials.validate(), materials)),
-          options_(configure(options, materials)),
+          options_(configure(options, materials, geometry)),
           scene_(build_beach(state_.particles, geometry, static_cast<double>(options_.sph.dx), materials.water_density,
                              materials.sand_density,
                              wall_layers_for<typename Solver::kernel_type>(static_cast<double>(options_.sph.h_over_dx)))),
@@ -78,11 +106,20 @@ public:
                                                 "piston", scene_.piston, std::move(piston_velocity)}}),
           base_(profile_base()),
           initial_profile_(profile()) {
+        const double g = static_cast<double>(options_.sph.gravity.norm());
+        auto still = [&](const vec_type& x) {
+            return beach_still_pressure(geometry_, materials_, g, static_cast<double>(x[0]), static_cast<double>(x[1]));
+        };
         if constexpr (requires { solver_.set_pressure(state_, [](const vec_type&) { return 0.0; }); }) {
-            const double g = static_cast<double>(options_.sph.gravity.norm());
-            solver_.set_pressure(state_, [&](const vec_type& x) {
-                return beach_still_pressure(geometry_, materials_, g, static_cast<double>(x[0]), static_cast<double>(x[1]));
-            });
+            solver_.set_pressure(state_, still);
+        } else if (options_.rheology.reads_pressure()) {
+            // ISPH solves its pressure in the first step; a yield law reads it before (in the
+            // viscous sub-step), so the fluid starts with the still water's.
+            using S = typename Solver::kernel_type::scalar_type;
+            auto& particles = state_.particles;
+            for (std::size_t i = 0; i < particles.size(); ++i)
+                if (particles[field::kind][i] == ParticleKind::fluid)
+                    particles[field::pressure][i] = static_cast<S>(still(particles[field::position][i]));
         }
     }
 
@@ -153,8 +190,8 @@ private:
         for (std::size_t k = 0; k < sand.size(); ++k) base[k] = geometry_.bed(sand.x(k)) - sand.y[k];
         return base;
     }
-    static Options configure(Options o, const BeachMaterials& m) {
-        o.rheology = m.phases();
+    static Options configure(Options o, const BeachMaterials& m, const BeachGeometry& g) {
+        o.rheology = m.phases(g.depth, static_cast<double>(o.sph.gravity.norm()));
         o.sph.rho0 = static_cast<decltype(o.sph.rho0)>(m.water_density);
         return o;
     }
