@@ -492,6 +492,15 @@ void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const S
     });
 }
 
+/// \brief The pressures a solver passes to its pressure-dependent viscosity laws: the Shepard
+/// mean (mean_fluid_pressure) when a law reads them with its present parameters (`needed`, e.g.
+/// PhaseTable::reads_pressure), else 0 (such a law then ignores them).
+template <class Hood, class P, class Scalar>
+void law_pressures(const Hood& hood, const P& particles, std::span<const Scalar> rho, bool needed, std::vector<Scalar>& out) {
+    out.assign(particles.size(), Scalar(0));
+    if (needed) mean_fluid_pressure(hood, particles, rho, std::span<Scalar>(out));
+}
+
 /// \brief No-slip ghost velocities \f$ 2 u_w - \sum_f v_f W_{wf} / \sum_f W_{wf} \f$ (as in
 /// update_wall_state) from the velocities `v` (fluid and wall), for a term that needs them at
 /// other velocities than the particles' current ones; u_w where no fluid is near.

@@ -316,18 +316,12 @@ private:
         const auto table = phases();
         const auto phase = p[field::phase];
         // A pressure-dependent law (a yield stress c + p' tan(phi)) reads the last step's pressure
-        // P(t), as its Shepard mean (mean_fluid_pressure), and the height of r(t).
-        if constexpr (pressure_dependent_v<rheology_type>) {
-            // A law that does not read it now (phi = 0) is given 0.
-            yield_pressure_.assign(n, Scalar(0));
-            if (table.reads_pressure())
-                mean_fluid_pressure(hood_, p, std::span<const Scalar>(p[field::density]), std::span<Scalar>(yield_pressure_));
-        }
+        // P(t), as its Shepard mean (law_pressures), and the height of r(t).
+        if constexpr (pressure_dependent_v<rheology_type>)
+            law_pressures(hood_, p, std::span<const Scalar>(p[field::density]), table.reads_pressure(), law_pressure_);
+        const auto x = p[field::position];
         auto mu_of = [&](std::size_t i, Scalar gamma_dot) {
-            if constexpr (pressure_dependent_v<rheology_type>)
-                return table.viscosity(phase[i], gamma_dot, yield_pressure_[i], p[field::position][i][Dim - 1]);
-            else
-                return table.viscosity(phase[i], gamma_dot);
+            return table.particle_viscosity(phase[i], gamma_dot, std::span<const Scalar>(law_pressure_), i, x[i]);
         };
         auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
             return interphase_viscosity_sum(mu_i, mu_j, !multiphase || phase[i] == phase[j]);
@@ -437,7 +431,7 @@ private:
     bool initialised_ = false;
     std::vector<Scalar> divergence_, position_divergence_;
     std::vector<vec_type> scratch_, viscous_velocity_;
-    std::vector<Scalar> yield_pressure_;  // the Shepard-mean pressure a pressure-dependent law reads
+    std::vector<Scalar> law_pressure_;  // the pressure a pressure-dependent law reads (law_pressures)
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<unsigned char> wall_contact_;
     std::size_t last_wall_contacts_ = 0;

@@ -369,17 +369,6 @@ private:
                      std::span<const vec_type>(p[field::position_old]), t, fraction * dt);
     }
 
-    // A fluid particle's viscosity at shear rate gamma_dot; a pressure-dependent law (a yield
-    // stress c + p' tan(phi)) also reads the Shepard mean of the equation-of-state pressure
-    // (mean_fluid_pressure, filled in compute_rates) and the particle's height.
-    template <class Table>
-    Scalar particle_viscosity(const Table& table, const particles_type& p, std::size_t i, Scalar gamma_dot) const {
-        if constexpr (pressure_dependent_v<Rheology>)
-            return table.viscosity(phase_[i], gamma_dot, yield_pressure_[i], p[field::position][i][Dim - 1]);
-        else
-            return table.viscosity(phase_[i], gamma_dot);
-    }
-
     // Fills acceleration and density rate at the current positions, velocities and densities.
     // `lagged_viscosity` (Verlet's leapfrog steps): the physical viscous term from the fluid's
     // velocities at step n-1 (field velocity_old), the walls' ghost velocities from the same.
@@ -402,12 +391,11 @@ private:
             P[w] = std::max(sum, Scalar(0));  // a wall does not pull on the fluid
             rho[w] = density_of(P[w]);
         });
-        if constexpr (pressure_dependent_v<Rheology>) {
-            // A law that does not read it now (phi = 0) is given 0.
-            yield_pressure_.assign(n, Scalar(0));
-            if (PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.reads_pressure())
-                mean_fluid_pressure(hood_, p, std::span<const Scalar>(rho), std::span<Scalar>(yield_pressure_));
-        }
+        // A pressure-dependent law (a yield stress c + p' tan(phi)) reads the Shepard mean of the
+        // equation-of-state pressure (law_pressures) and the particle's height.
+        if constexpr (pressure_dependent_v<Rheology>)
+            law_pressures(hood_, p, std::span<const Scalar>(rho), PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.reads_pressure(),
+                          law_pressure_);
         inv_rho_.resize(n);
         p_over_rho2_.resize(n);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
@@ -450,7 +438,10 @@ private:
                 detail::particle_viscosities<false>(
                     hood_, std::span<const Scalar>(m), vv, std::span<const Scalar>(rho),
                     std::span<const unsigned char>(is_fluid_),
-                    [&](std::size_t i, Scalar gamma_dot) { return particle_viscosity(table, p, i, gamma_dot); }, options_.viscous.correction,
+                    [&](std::size_t i, Scalar gamma_dot) {
+                        return table.particle_viscosity(phase_[i], gamma_dot, std::span<const Scalar>(law_pressure_), i, x[i]);
+                    },
+                    options_.viscous.correction,
                     viscous_scratch_);
             }
         }
@@ -521,7 +512,9 @@ private:
         const auto& rheology = options_.rheology;
         if (viscous) {
             const PhaseTable<Rheology> table{rheology, options_.sph.rho0};
-            auto mu_of = [&](std::size_t i, Scalar gamma_dot) { return particle_viscosity(table, p, i, gamma_dot); };
+            auto mu_of = [&](std::size_t i, Scalar gamma_dot) {
+                return table.particle_viscosity(phase_[i], gamma_dot, std::span<const Scalar>(law_pressure_), i, x[i]);
+            };
             auto pair_sum = [&](std::size_t i, std::size_t j, Scalar mu_i, Scalar mu_j) {
                 return interphase_viscosity_sum(mu_i, mu_j, !multiphase || phase_[i] == phase_[j]);
             };
@@ -569,7 +562,7 @@ private:
     int integer_gamma_ = 0;                                       ///< gamma when it is a whole number, else 0
     std::vector<vec_type> viscous_velocity_, lagged_velocity_, lagged_ghost_;
     std::vector<Scalar> inv_rho_, p_over_rho2_;  ///< per particle, for the pair loop: 1/rho, P/rho^2
-    std::vector<Scalar> yield_pressure_;  ///< the Shepard-mean pressure a pressure-dependent law reads
+    std::vector<Scalar> law_pressure_;  ///< the pressure a pressure-dependent law reads (law_pressures)
     ViscousScratch<Scalar, Dim> viscous_scratch_;
 };
 

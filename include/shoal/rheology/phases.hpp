@@ -32,6 +32,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -185,6 +186,16 @@ struct PhaseTable {
             return rheology.viscosity(k, gamma_dot, pressure, height);
         else
             return law_viscosity(rheology, gamma_dot, pressure, height);
+    }
+    /// \brief mu_eff of particle i (phase k) at position x: with its law pressure `pressure[i]`
+    /// and its height (the last coordinate) where the rheology depends on the pressure, so that
+    /// a rheology that does not compiles to the two-argument form (and `pressure` may be empty).
+    template <class S, class Position>
+    [[nodiscard]] S particle_viscosity(std::uint8_t k, S gamma_dot, std::span<const S> pressure, std::size_t i, const Position& x) const {
+        if constexpr (pressure_dependent_v<R>)
+            return viscosity(k, gamma_dot, pressure[i], static_cast<S>(x[x.size() - 1]));
+        else
+            return viscosity(k, gamma_dot);
     }
     /// \brief Whether the solver must pass pressures to the laws (any law reads them).
     [[nodiscard]] bool reads_pressure() const {
