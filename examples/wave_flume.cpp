@@ -40,7 +40,7 @@ struct Options : examples::RunControl {
     double depth = 0.6, wave_height = 0.05, wave_period = 1.2, ramp_periods = 2, freeboard = 0.3;
     double slope = 0, dx = 0.02, output_every = 0.02, vtu_every = 1.0;
     double alpha = 0.01, delta = 0.1, cfl = 0.2, pressure_cfl = 0.4, ppe_relaxation = shoal::StabilisedSource{}.relaxation;
-    double predictor_fraction = 1.0;
+    double predictor_fraction = shoal::isph::Waves::predictor_fraction, shifting = 0.0;
     std::optional<double> damping_zone, length, toe, t_end, dt;
     std::string gauges;
     bool no_pictures = false;
@@ -120,7 +120,7 @@ void check_options(const Options& opt) {
     shoal::run_options_in(opt.out, t_end_of(opt, window_of(opt, g, x)), opt.output_every, opt.dt, opt.checkpoint_every).validate();
 }
 
-// Numerical settings. ISPH: the validated composition's; WCSPH: c0 = 10 sqrt(g h) (density
+// Numerical settings. ISPH: the wave composition (isph::Waves); WCSPH: c0 = 10 sqrt(g h) (density
 // within 1 % of rho0 under the still-water head), artificial viscosity --alpha, density
 // diffusion --delta, Morris's laminar viscosity of water.
 template <class Solver>
@@ -137,6 +137,7 @@ typename Solver::Options solver_options(const Options& opt, double dx) {
     if constexpr (requires { o.pressure_cfl; }) o.pressure_cfl = opt.pressure_cfl;
     if constexpr (requires { o.predictor_fraction; }) o.predictor_fraction = opt.predictor_fraction;
     if constexpr (requires { o.source.relaxation; }) o.source.relaxation = opt.ppe_relaxation;
+    if constexpr (requires { o.shifting.coefficient; }) o.shifting.coefficient = opt.shifting;
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
@@ -276,8 +277,9 @@ int simulate(const Options& opt) {
     return 0;
 }
 
-struct FlumeIsph : shoal::isph::Consistent {
+struct FlumeIsph : shoal::isph::Waves {
     using damping = shoal::DampingZone;
+    using shifting = shoal::FickianShifting;  // --shifting, 0 (off) by default
 };
 struct FlumeWcsph : shoal::wcsph::Standard {
     using damping = shoal::DampingZone;
@@ -299,7 +301,7 @@ bool parse(int argc, const char* const* argv, Options& opt) {
              "short coarse preset for CI and a first look: dx 0.05 m, gauges to 2 wavelengths, a 1.5-wavelength damping zone, 3 "
              "periods of analysis")
         .text("out", opt.out, "FOLDER", "output folder, created if absent")
-        .choice("solver", opt.solver, "isph (the validated composition) or wcsph", {"isph", "wcsph"})
+        .choice("solver", opt.solver, "isph (the validated composition for waves, isph::Waves) or wcsph", {"isph", "wcsph"})
         .choice("kernel", opt.kernel, "quintic or cubic spline, or default (the solver's own: ISPH quintic, WCSPH cubic)",
                 {"default", "quintic", "cubic"})
         .number("depth", opt.depth, "METRES", "still-water depth over the flat bottom", 0.01, 100.0)
@@ -331,7 +333,10 @@ bool parse(int argc, const char* const* argv, Options& opt) {
         .number("ppe-relaxation", opt.ppe_relaxation, "NUMBER",
                 "ISPH: the stabilised source's density relaxation gamma (Asai et al. 2012)", 0.0, 1.0)
         .number("predictor-fraction", opt.predictor_fraction, "NUMBER",
-                "ISPH: beta in r* = r + beta dt V**, where the pressure is solved (1: the paper's)", 0.5, 1.0)
+                "ISPH: beta in r* = r + beta dt V**, where the pressure is solved (0.5: neutral for waves; 1: the paper's, which damps them)",
+                0.5, 1.0)
+        .number("shifting", opt.shifting, "NUMBER",
+                "ISPH: Fickian particle shifting's coefficient A (Lind et al. 2012; 0: no shifting)", 0.0, 10.0)
         .number("alpha", opt.alpha, "NUMBER", "WCSPH: artificial viscosity (Monaghan alpha)", 0.0, 2.0)
         .number("delta", opt.delta, "NUMBER", "WCSPH: density diffusion (Molteni & Colagrossi delta; 0 off)", 0.0, 1.0)
         .optional_number("t-end", opt.t_end, "SECONDS",

@@ -37,7 +37,7 @@ target_link_libraries(test_io PRIVATE shoal_driver_cli)  # test_cli.cpp: the dri
 set(SHOAL_VALIDATION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/validation" CACHE PATH "experimental validation data")
 set(_validation_sources validation/test_hydrostatic.cpp validation/test_poiseuille.cpp validation/test_channel_flow.cpp
     validation/test_two_phase.cpp validation/test_yield_collapse.cpp validation/test_beach_cases.cpp validation/test_stability.cpp validation/test_wave_flume.cpp
-    validation/test_standing_wave.cpp validation/test_sand_slope.cpp validation/test_sand_creep.cpp validation/test_sand_collapse.cpp)
+    validation/test_standing_wave.cpp validation/test_progressive_wave.cpp validation/test_sand_slope.cpp validation/test_sand_creep.cpp validation/test_sand_collapse.cpp)
 if(EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
   list(APPEND _validation_sources validation/test_dam_break.cpp)
 else()

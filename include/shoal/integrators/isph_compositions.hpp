@@ -16,6 +16,9 @@
 /// | `laplacian`       | PpeLaplacian                                  | MorrisLaplacian, ConsistentLaplacian |
 /// | `wall_contact`    | WallContactPolicy                             | NoWallContact, WallCollision |
 /// | `damping`         | VelocityDamping (boundary/concepts.hpp)       | NoDamping, DampingZone |
+///
+/// A composition may also name the default of `Options::predictor_fraction` (beta in
+/// r* = r + beta dt V**) as `static constexpr double predictor_fraction`; 1 (the paper's) otherwise.
 
 #include <Eigen/SparseCore>
 #include <type_traits>
@@ -95,6 +98,15 @@ struct Consistent {
     using laplacian = ConsistentLaplacian;
     using wall_contact = WallCollision;
     using damping = NoDamping;
+};
+
+/// \brief The validated composition for water waves (docs/wave_flume.md): `Consistent` with
+/// beta = 1/2, whose step is neutral for an oscillation (the amplification factor
+/// sqrt(1 - (beta - 1/2)(omega dt)^2) is 1; the paper's beta = 1 takes exp(-pi omega dt / 2) of a
+/// wave's amplitude per period). No shifting: Fickian shifting (Lind et al. 2012) halves the loss
+/// of a steep wave (H/L 0.057) at 15 particles per depth but damps a gentle one (H/L 0.024).
+struct Waves : Consistent {
+    static constexpr double predictor_fraction = 0.5;
 };
 
 }  // namespace shoal::isph

@@ -49,6 +49,17 @@
 
 namespace shoal {
 
+namespace detail {
+/// The composition's default beta (`static constexpr double predictor_fraction`), else 1.
+template <class Composition>
+constexpr double predictor_fraction_of() {
+    if constexpr (requires { Composition::predictor_fraction; })
+        return Composition::predictor_fraction;
+    else
+        return 1.0;
+}
+}  // namespace detail
+
 /// \brief Three-step ISPH solver.
 /// \tparam Dim, Scalar   dimension and floating-point type of the particle data
 /// \tparam Composition   the named policies (isph::Consistent, isph::Paper, or one derived from them)
@@ -118,8 +129,9 @@ public:
         /// beta in r* = r + beta dt V**, the positions at which the pressure is solved. The paper
         /// takes beta = 1. For an oscillation of frequency omega whose restoring force is read at
         /// r* (a gravity wave), the step's amplification factor is sqrt(1 - (beta - 1/2)(omega dt)^2),
-        /// so beta = 1 damps it by exp(-pi omega dt / 2) per period; beta = 1/2 is neutral.
-        double predictor_fraction = 1.0;
+        /// so beta = 1 damps it by exp(-pi omega dt / 2) per period; beta = 1/2 is neutral. Default:
+        /// the composition's (isph::Waves: 1/2), else 1.
+        double predictor_fraction = detail::predictor_fraction_of<Composition>();
         void validate() const {
             sph.validate();
             PhaseTable<rheology_type>{rheology, sph.rho0}.validate();
