@@ -36,7 +36,7 @@ namespace {
 namespace waves = shoal::waves;
 
 struct Options : examples::RunControl {
-    std::string out = "wave_flume_out", solver = "isph", kernel = "default", wave_theory = "linear", absorption = "off";
+    std::string out = "wave_flume_out", solver = "isph", kernel = "quintic", wave_theory = "linear", absorption = "off";
     double depth = 0.6, wave_height = 0.05, wave_period = 1.2, ramp_periods = 2, freeboard = 0.3;
     double slope = 0, dx = 0.02, output_every = 0.02, vtu_every = 1.0;
     double alpha = 0.01, delta = 0.1, cfl = 0.2, pressure_cfl = 0.4, ppe_relaxation = shoal::StabilisedSource{}.relaxation;
@@ -302,7 +302,7 @@ bool parse(int argc, const char* const* argv, Options& opt) {
              "periods of analysis")
         .text("out", opt.out, "FOLDER", "output folder, created if absent")
         .choice("solver", opt.solver, "isph (the validated composition for waves, isph::Waves) or wcsph", {"isph", "wcsph"})
-        .choice("kernel", opt.kernel, "quintic or cubic spline, or default (the solver's own: ISPH quintic, WCSPH cubic)",
+        .choice("kernel", opt.kernel, "quintic or cubic spline, or default (the solver's own: ISPH quintic, WCSPH cubic; the cubic spline damps waves)",
                 {"default", "quintic", "cubic"})
         .number("depth", opt.depth, "METRES", "still-water depth over the flat bottom", 0.01, 100.0)
         .number("wave-height", opt.wave_height, "METRES", "target wave height H", 1e-4, 10.0)

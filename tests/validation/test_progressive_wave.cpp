@@ -7,7 +7,10 @@
 // - isph::Waves (beta = 1/2) loses at most 5 % of the amplitude, the wave flume's
 //   threshold over three wavelengths, and its frequency is within 1 % of the dispersion relation;
 // - isph::Consistent (the paper's beta = 1) loses what its amplification factor
-//   sqrt(1 - (beta - 1/2)(omega dt)^2) predicts, within 25 %: the loss is the time step's.
+//   sqrt(1 - (beta - 1/2)(omega dt)^2) predicts, within 25 %: the loss is the time step's;
+// - WCSPH (the wave_flume driver's settings: c0 = 10 sqrt(g h), alpha 0.01, delta 0.1) with the
+//   quintic spline loses less than half of what it loses with the cubic spline. The wave flume's
+//   goal for WCSPH, at most 10 % over three wavelengths, is printed against; not met at this dx.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -17,6 +20,8 @@
 
 #include "shoal/boundary/wave_maker.hpp"
 #include "shoal/integrators/three_step_isph.hpp"
+#include "shoal/integrators/wcsph.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/integrators/time_step.hpp"
 #include "shoal/scenes/lattice.hpp"
 
@@ -34,7 +39,7 @@ struct Propagation {
     double frequency_ratio;  // the mode's mean angular frequency over the dispersion relation's
 };
 
-template <class Composition>
+template <class Solver>
 Propagation propagate(double dx, double height) {
     constexpr double depth = 0.6, g = 9.81;
     const shoal::waves::LinearWave wave{.height = height, .period = 1.2, .depth = depth};
@@ -43,9 +48,16 @@ Propagation propagate(double dx, double height) {
     const double k = 2 * std::numbers::pi / L, omega = std::sqrt(g * k * std::tanh(k * depth));
     const double c_g = 0.5 * omega / k * (1 + 2 * k * depth / std::sinh(2 * k * depth));
     const double t_end = 3 * L / c_g;
-    using Solver = shoal::ThreeStepISPH<2, double, Composition>;
     typename Solver::Options o;
     o.sph.dx = dx;
+    if constexpr (requires { o.sound_speed; }) {
+        o.max_velocity = std::sqrt(g * depth);
+        o.sound_speed = 10 * o.max_velocity;
+        o.alpha = 0.01;
+        o.delta = 0.1;
+    }
+    double beta = 0.5;  // WCSPH: no predictor, no factor
+    if constexpr (requires { o.predictor_fraction; }) beta = o.predictor_fraction;
     const shoal::Domain<2> domain{.lo = {0, -1}, .hi = {L, 0}, .boundary = {shoal::Boundary::periodic, shoal::Boundary::open}};
     typename Solver::state_type state;
     using K = typename Solver::kernel_type;
@@ -79,7 +91,7 @@ Propagation propagate(double dx, double height) {
     double phase = std::arg(start), turned = 0, log_lambda = 0;
     while (state.time < t_end) {
         const double dt = shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
-        log_lambda += 0.5 * std::log(1 - (o.predictor_fraction - 0.5) * omega * omega * dt * dt);
+        log_lambda += 0.5 * std::log(1 - (beta - 0.5) * omega * omega * dt * dt);
         solver.step(state, dt);
         const double next = std::arg(mode());
         turned += std::remainder(next - phase, 2 * std::numbers::pi);
@@ -93,8 +105,8 @@ Propagation propagate(double dx, double height) {
 TEST_CASE("ISPH progressive wave in a periodic channel: isph::Waves carries it over three wavelengths within 5 %, "
           "the paper's beta = 1 damps it as its amplification factor predicts",
           "[validation][isph][waves]") {
-    const Propagation waves = propagate<shoal::isph::Waves>(0.04, 0.05);
-    const Propagation paper = propagate<shoal::isph::Consistent>(0.04, 0.05);
+    const Propagation waves = propagate<shoal::ThreeStepISPH<2, double, shoal::isph::Waves>>(0.04, 0.05);
+    const Propagation paper = propagate<shoal::ThreeStepISPH<2, double, shoal::isph::Consistent>>(0.04, 0.05);
     const double waves_loss = 1 - waves.amplitude_ratio, paper_loss = 1 - paper.amplitude_ratio, predicted_loss = 1 - paper.predicted_ratio;
     std::printf("ISPH progressive wave (dx = 0.04 m, H = 0.05 m, T = 1.2 s, h = 0.6 m) over 3 L / c_g: isph::Waves loses %.2f %% "
                 "(limit 5 %%), frequency error %.2f %% (limit 1 %%); isph::Consistent (beta = 1) loses %.2f %% against %.2f %% "
@@ -104,6 +116,24 @@ TEST_CASE("ISPH progressive wave in a periodic channel: isph::Waves carries it o
     CHECK(waves_loss <= 0.05);
     CHECK(std::abs(waves.frequency_ratio - 1) <= 0.01);
     CHECK(std::abs(paper_loss / predicted_loss - 1) <= 0.25);
+}
+
+struct QuinticWcsph : shoal::wcsph::Standard {
+    template <int Dim, class Scalar>
+    using kernel = shoal::QuinticSpline<Dim, Scalar>;
+};
+
+TEST_CASE("WCSPH progressive wave in a periodic channel: the quintic spline loses less than half of the cubic spline's loss",
+          "[validation][wcsph][waves]") {
+    const Propagation cubic = propagate<shoal::WCSPH<2>>(0.04, 0.05);
+    const Propagation quintic = propagate<shoal::WCSPH<2, double, QuinticWcsph>>(0.04, 0.05);
+    const double cubic_loss = 1 - cubic.amplitude_ratio, quintic_loss = 1 - quintic.amplitude_ratio;
+    std::printf("WCSPH progressive wave (dx = 0.04 m, H = 0.05 m, alpha 0.01, delta 0.1) over 3 L / c_g: cubic spline loses %.2f %% "
+                "(frequency error %.2f %%), quintic spline %.2f %% (frequency error %.2f %%; limit: half the cubic's; the flume's goal "
+                "of 10 %% %s)\n",
+                100 * cubic_loss, 100 * (cubic.frequency_ratio - 1), 100 * quintic_loss, 100 * (quintic.frequency_ratio - 1),
+                quintic_loss <= 0.10 ? "met" : "not met");
+    CHECK(quintic_loss <= 0.5 * cubic_loss);
 }
 
 }  // namespace test_progressive_wave

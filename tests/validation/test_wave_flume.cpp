@@ -14,6 +14,7 @@
 
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
+#include "shoal/kernels/quintic_spline.hpp"
 #include "shoal/run.hpp"
 #include "shoal/scenes/wave_analysis.hpp"
 #include "shoal/scenes/wave_flume.hpp"
@@ -28,8 +29,12 @@ namespace waves = shoal::waves;
 struct IsphFlume : shoal::isph::Waves {
     using damping = shoal::DampingZone;
 };
+// WCSPH with the quintic spline, as the wave_flume driver runs it (the cubic spline damps waves:
+// test_progressive_wave.cpp).
 struct WcsphFlume : shoal::wcsph::Standard {
     using damping = shoal::DampingZone;
+    template <int Dim, class Scalar>
+    using kernel = shoal::QuinticSpline<Dim, Scalar>;
 };
 using Isph = shoal::ThreeStepISPH<2, double, IsphFlume>;
 using Wcsph = shoal::WCSPH<2, double, WcsphFlume>;
