@@ -262,14 +262,24 @@ int simulate(const Options& opt) {
         }
         const double reflection = records.size() >= 2 ? shoal::reflection_coefficient(wave, records[0], records[1], window) : NAN;
         const bool window_clean = window.end <= clean.end + 1e-9;
+        // On a beach, where the waves break: the largest height along the gauges over the still
+        // depth there (gauges in less than two particle spacings of water left out).
+        std::string breaking;
+        if (opt.slope > 0) {
+            const auto b = shoal::breaker_point(rows, [&](double x) { return g.still_depth(x); }, 2 * dx);
+            char text[160];
+            std::snprintf(text, sizeof text, " breaker_x=%.3f breaker_height=%.5f breaker_depth=%.4f breaker_index=%.3f", b.x, b.height, b.depth,
+                          b.index);
+            breaking = text;
+        }
         std::fprintf(stderr,
                      "waves: window_start=%.3f window_end=%.3f%s gauges=%zu first_x=%.3f height=%.5f zero_crossing_height=%.5f "
                      "theory_height=%.5f height_error=%.4f period_error=%.4f celerity_error=%.4f last_x=%.3f height_loss=%.4f "
-                     "reflection=%.4f volume_change=%.5f\n",
+                     "reflection=%.4f volume_change=%.5f%s\n",
                      window.start, window.end, window_clean ? "" : " (past the reflection's return)", rows.size(), first.x,
                      first.harmonic_height, first.height, first.theory_height, first.harmonic_height / first.theory_height - 1,
                      first.period / first.theory_period - 1, celerity_error, last.x, 1 - last.harmonic_height / first.harmonic_height,
-                     reflection, flume.volume_change());
+                     reflection, flume.volume_change(), breaking.c_str());
     }
     if (!opt.no_pictures) draw_pictures(opt);
     std::fprintf(stderr, "wave_flume: outputs in %s: gauges.csv, gauges_theory.csv, waves.csv, volume.csv, gauges.png, wave_height.png, particles.pvd\n",

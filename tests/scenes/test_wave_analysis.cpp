@@ -3,6 +3,7 @@
 // bottom, and the lattice spacing fitted to the depth.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -123,6 +124,24 @@ TEST_CASE("wave flume layout: gauges read zero at rest on a flat bed and on a be
     o.sph.dx = 0.05;
     CHECK_THROWS_WITH((shoal::WaveFlume<Solver>(shoal::WaveFlumeGeometry{.length = 8.0, .damping_zone = 2.0}, paddle, false, o)),
                       Catch::Matchers::Contains("damping zone"));
+}
+
+TEST_CASE("the breaker point: the largest height along a beach over the still depth there, gauges at the shoreline left out") {
+    // A 1:20 beach from x = 4 m in 0.6 m of water: still depth 0.6 - (x - 4)/20.
+    const auto depth = [](double x) { return std::max(0.0, 0.6 - std::max(0.0, x - 4.0) / 20); };
+    std::vector<shoal::GaugeWaves> rows(4);
+    rows[0] = {.x = 2.0, .height = 0.10};
+    rows[1] = {.x = 12.0, .height = 0.14};   // h = 0.2 m
+    rows[2] = {.x = 14.0, .height = 0.08};   // h = 0.1 m, broken
+    rows[3] = {.x = 15.9, .height = 0.30};   // h = 0.005 m: the swash, left out below min_depth
+    const auto b = shoal::breaker_point(rows, depth, 0.02);
+    CHECK(b.x == 12.0);
+    CHECK(b.depth == Approx(0.2));
+    CHECK(b.height == 0.14);
+    CHECK(b.index == Approx(0.7));
+    // No height anywhere: NaN, not a made-up point.
+    std::vector<shoal::GaugeWaves> none(2);
+    CHECK(std::isnan(shoal::breaker_point(none, depth, 0.02).index));
 }
 
 }  // namespace test_wave_analysis

@@ -223,4 +223,23 @@ inline double reflection_coefficient(const waves::LinearWave& wave, const GaugeR
     }
 }
 
+/// \brief Where waves break on a beach: the gauge with the largest zero-crossing height H_b, the
+/// still depth h_b there, and the breaker index gamma_b = H_b / h_b (regular waves on plane
+/// beaches measure 0.6-1.1, growing with the beach slope: Battjes 1974, Coastal Eng. Proc. 14;
+/// McCowan's solitary-wave limit is 0.78). Gauges in water shallower than `min_depth` are left
+/// out (a gauge at the shoreline divides by nothing). NaN fields when no gauge has a height.
+struct BreakerPoint {
+    double x = NAN, height = NAN, depth = NAN, index = NAN;
+};
+
+inline BreakerPoint breaker_point(std::span<const GaugeWaves> rows, const std::function<double(double)>& still_depth, double min_depth) {
+    BreakerPoint b;
+    for (const auto& r : rows) {
+        const double h = still_depth(r.x);
+        if (!(h >= min_depth) || !(r.height > 0)) continue;
+        if (std::isnan(b.height) || r.height > b.height) b = {.x = r.x, .height = r.height, .depth = h, .index = r.height / h};
+    }
+    return b;
+}
+
 }  // namespace shoal
