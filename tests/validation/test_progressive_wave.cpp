@@ -19,6 +19,7 @@
 #include <numbers>
 
 #include "shoal/boundary/wave_maker.hpp"
+#include "shoal/integrators/composition.hpp"
 #include "shoal/integrators/three_step_isph.hpp"
 #include "shoal/integrators/wcsph.hpp"
 #include "shoal/kernels/quintic_spline.hpp"
@@ -46,7 +47,7 @@ Propagation propagate(double dx, double height) {
     // The channel holds a whole number of columns; the wave fits it exactly.
     const double L = std::round(wave.length() / dx) * dx;
     const double k = 2 * std::numbers::pi / L, omega = std::sqrt(g * k * std::tanh(k * depth));
-    const double c_g = 0.5 * omega / k * (1 + 2 * k * depth / std::sinh(2 * k * depth));
+    const double c_g = shoal::waves::LinearWave{.height = height, .period = 2 * std::numbers::pi / omega, .depth = depth}.group_velocity();
     const double t_end = 3 * L / c_g;
     typename Solver::Options o;
     o.sph.dx = dx;
@@ -118,15 +119,10 @@ TEST_CASE("ISPH progressive wave in a periodic channel: isph::Waves carries it o
     CHECK(std::abs(paper_loss / predicted_loss - 1) <= 0.25);
 }
 
-struct QuinticWcsph : shoal::wcsph::Standard {
-    template <int Dim, class Scalar>
-    using kernel = shoal::QuinticSpline<Dim, Scalar>;
-};
-
 TEST_CASE("WCSPH progressive wave in a periodic channel: the quintic spline loses less than half of the cubic spline's loss",
           "[validation][wcsph][waves]") {
     const Propagation cubic = propagate<shoal::WCSPH<2>>(0.04, 0.05);
-    const Propagation quintic = propagate<shoal::WCSPH<2, double, QuinticWcsph>>(0.04, 0.05);
+    const Propagation quintic = propagate<shoal::WCSPH<2, double, shoal::WithKernel<shoal::wcsph::Standard, shoal::QuinticSpline>>>(0.04, 0.05);
     const double cubic_loss = 1 - cubic.amplitude_ratio, quintic_loss = 1 - quintic.amplitude_ratio;
     std::printf("WCSPH progressive wave (dx = 0.04 m, H = 0.05 m, alpha 0.01, delta 0.1) over 3 L / c_g: cubic spline loses %.2f %% "
                 "(frequency error %.2f %%), quintic spline %.2f %% (frequency error %.2f %%; limit: half the cubic's; the flume's goal "

@@ -29,15 +29,13 @@ namespace waves = shoal::waves;
 struct IsphFlume : shoal::isph::Waves {
     using damping = shoal::DampingZone;
 };
-// WCSPH with the quintic spline, as the wave_flume driver runs it (the cubic spline damps waves:
-// test_progressive_wave.cpp).
 struct WcsphFlume : shoal::wcsph::Standard {
     using damping = shoal::DampingZone;
-    template <int Dim, class Scalar>
-    using kernel = shoal::QuinticSpline<Dim, Scalar>;
 };
 using Isph = shoal::ThreeStepISPH<2, double, IsphFlume>;
-using Wcsph = shoal::WCSPH<2, double, WcsphFlume>;
+// WCSPH with the quintic spline, as the wave_flume driver runs it (the cubic spline damps waves:
+// test_progressive_wave.cpp).
+using Wcsph = shoal::WCSPH<2, double, shoal::WithKernel<WcsphFlume, shoal::QuinticSpline>>;
 
 constexpr double depth = 0.6, period = 1.2;
 
