@@ -90,36 +90,31 @@ TEST_CASE("bad flume geometry is refused by name", "[scenes][beach]") {
 
 using Flume = shoal::WCSPH<2, double, shoal::WithRheology<shoal::wcsph::Standard, shoal::WaterSand>>;
 
-// The still water as built, against the specified still-water line (depth over the flat
-// bottom, depth - rigid bed over the slope; limit 1 mm), from the fluid area in a gauge's
-// column: exact over the flat bottom when dx divides the depth (the beach drivers round --dx to
-// such a spacing: 0.08 m to 0.075 m), 0.04 m short at 0.08 m. Over the slope each column is
-// lifted to put the sand's top on the bed line, so the water's top is a staircase within dx/2
-// of the still line (printed; not yet exact). The flume's own gauges read the change from rest,
-// 0 at rest at any dx.
-TEST_CASE("beach flume: the still water stands at the specified depth over the flat bottom when dx divides it", "[scenes][beach]") {
+// The still water as built, against the specified still-water line (depth - bed(x), limit 1 mm)
+// from the water's area in a gauge's column: exact for any dx, over the flat bottom and over the
+// slope (each column's water is fitted between the bed line and the still-water line), away from
+// the toe's kink and the shoreline where the still depth is not linear across the gauge; the
+// sand's top particle lies dx/2 below the bed line in every column (the first test). The flume's
+// own gauges read the change from rest, 0 at rest.
+TEST_CASE("beach flume: the still water stands at the specified still-water line for any dx", "[scenes][beach]") {
     CHECK(shoal::spacing_dividing_depth(0.08, 0.6) == Approx(0.075));
-    for (const double dx : {0.04, 0.075, 0.08}) {
+    for (const double dx : {0.04, 0.075, 0.08, 0.037}) {
         Flume::Options o;
         o.sph.dx = dx;
         o.max_velocity = 2.5;
         shoal::BeachFlume<Flume> flume({}, {}, [](double) { return shoal::Vec<double, 2>::Zero().eval(); }, o);
-        const auto& g = flume.geometry();
-        auto level_error = [&](double x) {
-            return shoal::surface_elevation(flume.state().particles, x, 2 * dx, dx * dx, std::max(g.depth, g.bed(x)) - g.rigid_bed(x));
-        };
         double flat = 0, slope = 0, gauges = 0;
-        for (const double x : {1.0, 2.0, 4.0, 5.5}) flat = std::max(flat, std::abs(level_error(x)));
-        for (double x = 6.5; x < 15.5; x += 0.25) slope = std::max(slope, std::abs(level_error(x)));
+        for (const double x : {1.0, 2.0, 4.0, 5.5}) flat = std::max(flat, std::abs(flume.water_level_error(x)));
+        const auto& g = flume.geometry();
+        // over the slope up to where the gauge's hat reaches a column shallower than dx / 2 (dry)
+        for (double x = 6.5; g.depth - g.bed(x + 2 * dx) > dx / 2; x += 0.25) slope = std::max(slope, std::abs(flume.water_level_error(x)));
         for (const double x : {2.0, 4.0, 6.0, 8.0, 10.0}) gauges = std::max(gauges, std::abs(flume.surface_elevation(x)));
-        std::printf("beach flume at rest, dx = %g m: still water off the specified line by up to %.4f m over the flat bottom, "
-                    "%.4f m over the slope; the gauges read %.1e m\n",
+        std::printf("beach flume at rest, dx = %g m: still water off the specified line by up to %.1e m over the flat bottom, "
+                    "%.1e m over the slope; the gauges read %.1e m\n",
                     dx, flat, slope, gauges);
         CHECK(gauges < 1e-12);
-        if (std::abs(g.depth / dx - std::round(g.depth / dx)) < 1e-9)
-            CHECK(flat < 1e-3);
-        else
-            CHECK(flat > 0.25 * dx);  // the lattice cannot reach the still line: what the drivers' rounding avoids
+        CHECK(flat < 1e-3);
+        CHECK(slope < 1e-3);
     }
 }
 

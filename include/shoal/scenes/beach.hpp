@@ -7,20 +7,25 @@
 /// Where the paper is silent, shoal chooses (each a BeachGeometry field):
 /// - the slope starts at `toe` = 6 m, so that the still-water shoreline lies at
 ///   toe + depth/slope = 16 m and the dry beach runs on to the far wall at 18 m;
-/// - the sand fills the whole wedge between the flat bottom and the slope (the paper's Fig. 1
-///   draws it so), 4.32 m^2 with the defaults;
+/// - the sand is a layer `sand_thickness` = 0.24 m deep (measured vertically) over a rigid
+///   slope, 2.4 m^2 with the defaults (0: the sand fills the whole wedge between the flat bottom
+///   and the slope, 4.32 m^2, as the paper's Fig. 1 draws it);
 /// - the walls stand `freeboard` = 0.4 m above still water.
-/// With dx = 0.04 m this gives 4125 water and 2700 sand particles, 6825 fluid particles, 5.5 %
-/// above the paper's 6471 (the paper does not say whether its count includes walls; with the
-/// walls shoal's total is larger).
+/// With dx = 0.04 m this gives 4125 water and 1500 sand particles, 5625 fluid particles, 13 %
+/// below the paper's 6471 (with the sand filling the wedge, 2700 sand and 6825 fluid, 5.5 %
+/// above it; the paper does not say whether its count includes walls).
 ///
 /// Layout on one lattice (centres at (k + 1/2) dx, each column over the beach lifted by
-/// bed(x) mod dx): water (phase 0) where bed(x) <= y < depth, sand (phase 1) where
-/// rigid_bed(x) <= y < bed(x), the rigid slope under a sand layer of `sand_thickness` as `layers`
-/// layers of wall particles, fixed wall particles in `layers` layers below y = 0 and
-/// behind x = length, the piston in `layers` layers behind x = 0 (its own list, for a
-/// MovingBoundary), and with a seawall, `layers` columns of wall particles from x = seawall up
-/// to the wall top (sand continues under and behind it; no water behind it).
+/// bed(x) mod dx): sand (phase 1) where rigid_bed(x) <= y < bed(x), the rigid slope under a sand
+/// layer of `sand_thickness` as `layers` layers of wall particles, fixed wall particles in
+/// `layers` layers below y = 0 and behind x = length, the piston in `layers` layers behind x = 0
+/// (its own list, for a MovingBoundary), and with a seawall, `layers` columns of wall particles
+/// from x = seawall up to the wall top (sand continues under and behind it; no water behind it).
+/// The water (phase 0) fills each column from the bed line to the still-water line exactly: the
+/// column's water depth d = depth - bed(x) holds n = round(d / dx) particles at the vertical
+/// spacing dy = d / n, each of mass m dy / dx (m the water's lattice mass), so that the still
+/// water stands at `depth` in every column for any dx (a lattice of spacing dx would leave the
+/// surface a staircase within dx/2 of it over the slope, which relaxes as a surge).
 
 #include <algorithm>
 #include <cmath>
@@ -81,8 +86,9 @@ struct BeachScene {
 };
 
 /// \brief Appends the flume's particles (water phase 0, sand phase 1, walls, piston) on a
-/// lattice of spacing dx. Masses: `water_mass`, `sand_mass` (0: rho dx^2) and walls take the
-/// water's. Returns what it made.
+/// lattice of spacing dx. Masses: `water_mass` (per dx by dx of water; each water particle
+/// takes its share dy / dx of it), `sand_mass` (0: rho dx^2) and walls take the water's. Returns
+/// what it made.
 template <class P>
 BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double rho_water, double rho_sand, int layers,
                        double water_mass = 0, double sand_mass = 0) {
@@ -97,6 +103,7 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     if (dx > g.depth / 4) throw_invalid("dx", dx, "<= depth / 4 = " + detail::to_text(g.depth / 4) + " m");
     const double top = g.depth + g.freeboard, skin = layers * dx;
     std::vector<V> water, sand, walls, piston;
+    std::vector<double> water_height;  // each water particle's vertical spacing dy
     const auto nx = static_cast<long>(std::ceil((g.length + 2 * skin) / dx));
     const auto ny = static_cast<long>(std::ceil((top + skin) / dx));
     for (long i = 0; i < nx; ++i) {
@@ -122,9 +129,16 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
                 walls.push_back(point);
             } else if (y < g.bed(x)) {
                 sand.push_back(point);
-            } else if (y < g.depth && !(g.has_seawall() && x >= g.seawall)) {
-                water.push_back(point);
             }
+        }
+        if (x < 0 || x >= g.length || (g.has_seawall() && x >= g.seawall)) continue;
+        const double water_depth = g.depth - g.bed(x);
+        const auto rows = static_cast<long>(std::floor(water_depth / dx + 0.5));
+        if (rows < 1) continue;
+        const double dy = water_depth / static_cast<double>(rows);
+        for (long k = 0; k < rows; ++k) {
+            water.push_back(V(static_cast<S>(x), static_cast<S>(g.bed(x) + (static_cast<double>(k) + 0.5) * dy)));
+            water_height.push_back(dy);
         }
     }
     BeachScene scene;
@@ -133,7 +147,11 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     scene.walls = walls.size() + piston.size();
     scene.shoreline = g.shoreline();
     const auto sdx = static_cast<S>(dx);
-    detail::append_points(particles, water, sdx, static_cast<S>(rho_water), ParticleKind::fluid, 0, static_cast<S>(water_mass));
+    const double column_mass = water_mass > 0 ? water_mass : rho_water * dx * dx;
+    const std::size_t first_water =
+        detail::append_points(particles, water, sdx, static_cast<S>(rho_water), ParticleKind::fluid, 0, static_cast<S>(water_mass));
+    for (std::size_t k = 0; k < water.size(); ++k)
+        particles[field::mass][first_water + k] = static_cast<S>(column_mass * water_height[k] / dx);
     detail::append_points(particles, sand, sdx, static_cast<S>(rho_sand), ParticleKind::fluid, 1, static_cast<S>(sand_mass));
     detail::append_points(particles, walls, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0, static_cast<S>(water_mass));
     const std::size_t first = detail::append_points(particles, piston, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0,

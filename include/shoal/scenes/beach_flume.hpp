@@ -127,6 +127,8 @@ public:
                     particles[field::pressure][i] = static_cast<S>(still(particles[field::position][i]));
         }
         still_x_ = fluid_x_positions(state_.particles);
+        for (std::size_t i = 0; i < state_.particles.size(); ++i)
+            if (state_.particles[field::kind][i] == ParticleKind::fluid) still_area_.push_back(particle_area(i));
         paddle_rest_x_ = paddle_mean_x();
     }
 
@@ -168,19 +170,29 @@ public:
     [[nodiscard]] ProfileChange profile_change() const { return compare_profiles(initial_profile_, profile()); }
 
     /// \brief Free-surface elevation above still water at x (m from the wave-maker's rest face):
-    /// the fluid (water and sand) in a 2 dx wide hat-weighted column less the same column's fluid
-    /// at rest, from the starting positions, so that every gauge reads 0 at rest whatever the
-    /// lattice makes of the still-water line and the bed.
+    /// the fluid area (water and sand, each particle m / rho0 of its phase) in a 2 dx wide
+    /// hat-weighted column less the same column's at rest, from the starting positions, so that
+    /// every gauge reads 0 at rest.
     [[nodiscard]] double surface_elevation(double x) const {
         require_in_range("gauge x", x, 0.0, geometry_.length);
-        return shoal::surface_elevation(state_.particles, x, 2 * dx(), dx() * dx(), still_reading(x));
+        return shoal::surface_elevation(state_.particles, x, 2 * dx(), area_of(), still_reading(x));
+    }
+    /// \brief The water as it stands against the specified still-water line at x: the water's area
+    /// in a gauge's column less the still depth over the bed there, depth - bed(x) (m; at rest 0
+    /// wherever that depth is linear across the gauge's 2 dx hat, i.e. off the toe and shoreline).
+    [[nodiscard]] double water_level_error(double x) const {
+        require_in_range("gauge x", x, 0.0, geometry_.length);
+        const auto& p = state_.particles;
+        return shoal::surface_elevation(
+            p, x, 2 * dx(), [this, &p](std::size_t i) { return p[field::phase][i] == 0 ? particle_area(i) : 0.0; },
+            std::max(0.0, geometry_.depth - geometry_.bed(x)));
     }
     /// \brief The piston face's displacement from rest, m.
     [[nodiscard]] double paddle_displacement() const { return paddle_mean_x() - paddle_rest_x_; }
     /// \brief The elevation the absorption measures: a gauge 2 dx in front of the piston's face
     /// (as WaveFlume's), against the still depth.
     [[nodiscard]] double paddle_elevation() const {
-        return shoal::surface_elevation(state_.particles, paddle_displacement() + 2 * dx(), 2 * dx(), dx() * dx(), geometry_.depth);
+        return shoal::surface_elevation(state_.particles, paddle_displacement() + 2 * dx(), 2 * dx(), area_of(), geometry_.depth);
     }
     /// \brief The piston's velocity at t under the target-wave constructor, m/s (0 without one).
     [[nodiscard]] double paddle_velocity(double t) const {
@@ -224,7 +236,15 @@ private:
     using scalar = typename Solver::kernel_type::scalar_type;
     [[nodiscard]] double paddle_mean_x() const { return mean_x(state_.particles, std::span<const std::size_t>(scene_.piston)); }
     // A gauge's fluid area at rest, from the starting positions.
-    [[nodiscard]] double still_reading(double x) const { return rest_reading(still_x_, x, 2 * dx(), dx() * dx()); }
+    [[nodiscard]] double still_reading(double x) const { return rest_reading(still_x_, still_area_, x, 2 * dx()); }
+    // A fluid particle's area, m / rho0 of its phase (the water's vertical spacing varies by column).
+    [[nodiscard]] double particle_area(std::size_t i) const {
+        const auto& p = state_.particles;
+        return static_cast<double>(p[field::mass][i]) / (p[field::phase][i] == 0 ? materials_.water_density : materials_.sand_density);
+    }
+    [[nodiscard]] auto area_of() const {
+        return [this](std::size_t i) { return particle_area(i); };
+    }
     // The rigid base under each column: the bed line at its centre less the sand area the
     // starting lattice put in it (the floor or rigid slope as the lattice resolved it).
     [[nodiscard]] std::vector<double> profile_base() const {
@@ -257,7 +277,8 @@ private:
     Solver solver_;
     std::vector<double> base_;
     SandProfile initial_profile_;
-    std::vector<double> still_x_;  ///< the fluid's starting x (the gauges' rest readings)
+    std::vector<double> still_x_;     ///< the fluid's starting x (the gauges' rest readings)
+    std::vector<double> still_area_;  ///< and each one's area
     double paddle_rest_x_ = 0;
     std::optional<waves::PistonWaveMaker> paddle_;  ///< the target wave (the target-wave constructor)
     bool absorbing_ = false;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <concepts>
 #include <cstddef>
 #include <numbers>
 #include <span>
@@ -24,16 +25,24 @@ namespace shoal {
 /// station when width is a multiple of dx (the hat weights of a row sum to width/dx), insensitive
 /// to a single splashed particle; a column with an overturning wave or air pockets reads as its
 /// fluid content.
-template <class P>
-double surface_elevation(const P& particles, double x_gauge, double width, double particle_area, double still_level) {
+/// `particle_area` is either one area for every particle or a callable giving particle i's area
+/// (a scene whose particles differ in volume, e.g. m_i / rho0 of its phase).
+template <class P, class Area>
+    requires std::invocable<const Area&, std::size_t>
+double surface_elevation(const P& particles, double x_gauge, double width, const Area& particle_area, double still_level) {
     static_assert(P::dim == 2, "shoal: a wave gauge is 2D");
     require_positive("gauge width", width);
     const auto x = particles[field::position];
     const auto kind = particles[field::kind];
-    double weight = 0;
+    double area = 0;
     for (std::size_t i = 0; i < particles.size(); ++i)
-        if (kind[i] == ParticleKind::fluid) weight += std::max(0.0, 1 - std::abs(static_cast<double>(x[i][0]) - x_gauge) / width);
-    return weight * particle_area / width - still_level;
+        if (kind[i] == ParticleKind::fluid)
+            area += particle_area(i) * std::max(0.0, 1 - std::abs(static_cast<double>(x[i][0]) - x_gauge) / width);
+    return area / width - still_level;
+}
+template <class P>
+double surface_elevation(const P& particles, double x_gauge, double width, double particle_area, double still_level) {
+    return surface_elevation(particles, x_gauge, width, [particle_area](std::size_t) { return particle_area; }, still_level);
 }
 
 /// \brief The x of every fluid particle, in order: a scene's starting positions, from which its
@@ -47,8 +56,14 @@ std::vector<double> fluid_x_positions(const P& particles) {
 }
 
 /// \brief What a gauge at x_gauge (surface_elevation's hat of `width`) reads of the fluid at
-/// rest, from its starting x positions: the still level to subtract, so that a gauge reads 0 at
-/// rest whatever the lattice made of the still-water line.
+/// rest, from its starting x positions (and, where particles differ in volume, their areas):
+/// the still level to subtract, so that a gauge reads 0 at rest whatever the lattice made of
+/// the still-water line.
+inline double rest_reading(std::span<const double> still_x, std::span<const double> still_area, double x_gauge, double width) {
+    double area = 0;
+    for (std::size_t k = 0; k < still_x.size(); ++k) area += still_area[k] * std::max(0.0, 1 - std::abs(still_x[k] - x_gauge) / width);
+    return area / width;
+}
 inline double rest_reading(std::span<const double> still_x, double x_gauge, double width, double particle_area) {
     double weight = 0;
     for (const double xi : still_x) weight += std::max(0.0, 1 - std::abs(xi - x_gauge) / width);
