@@ -64,7 +64,11 @@ static_assert(std::is_same_v<shoal::WCSPH<2, double, shoal::WithKernel<shoal::wc
 static_assert(shoal::PressureSolver<shoal::EigenBiCGSTAB<>> && shoal::PressureSolver<shoal::EigenBiCGSTAB<Eigen::IncompleteLUT>> &&
               shoal::PressureSolver<shoal::RestartedGMRES<shoal::SurfaceBlockAMG>> && shoal::PressureSolver<shoal::JacobiRelaxation>);
 static_assert(shoal::PressureSource<shoal::DensityInvariantSource> && shoal::PressureSource<shoal::DivergenceFreeSource> &&
-              shoal::PressureSource<shoal::StabilisedSource>);
+              shoal::PressureSource<shoal::StabilisedSource> && shoal::PressureSource<shoal::StartingDensitySource>);
+// isph::Waves measures the density against each particle's starting density, which it carries.
+static_assert(std::is_same_v<ThreeStepISPH<2, double, shoal::isph::Waves>::source_type, shoal::StartingDensitySource>);
+static_assert(ThreeStepISPH<2, double, shoal::isph::Waves>::particles_type::template has<shoal::field::StartingDensity>() &&
+              !ThreeStepISPH<2>::particles_type::template has<shoal::field::StartingDensity>());
 static_assert(shoal::PpeLaplacian<shoal::MorrisLaplacian> && shoal::PpeLaplacian<shoal::ConsistentLaplacian>);
 static_assert(shoal::FreeSurfaceDetection<shoal::DensityRatioSurface> && shoal::FreeSurfaceDetection<shoal::PositionDivergenceSurface> &&
               shoal::FreeSurfaceDetection<shoal::NoFreeSurface>);
@@ -85,6 +89,24 @@ static_assert(!shoal::ViscousOperator<shoal::Newtonian>);
 static_assert(!shoal::ParticleShifting<shoal::MorrisViscosity>);
 static_assert(!shoal::SolverRheology<shoal::MorrisViscosity>);
 static_assert(!shoal::Integrator<shoal::Newtonian> && !shoal::Integrator<shoal::CubicSpline<2, double>>);
+
+TEST_CASE("The stabilised sources act against compression by rho0 and against expansion only by the starting density", "[composition]") {
+    // s = div/dt + gamma e / (rho0 dt^2); rho0 = 1000, dt = 0.01, gamma = 0.01, div = 0.5 (div/dt = 50).
+    const shoal::StabilisedSource compression_only;
+    const shoal::StartingDensitySource starting;
+    constexpr double rho0 = 1000, dt = 0.01, div = 0.5, scale = 0.01 / (rho0 * dt * dt);
+    // compressed: both act against rho0
+    CHECK(compression_only(1002.0, rho0, 990.0, div, dt) == Approx(50 - 2 * scale));
+    CHECK(starting(1002.0, rho0, 990.0, div, dt) == Approx(50 - 2 * scale));
+    // between the starting density (a particle under the surface, 990) and rho0: neither acts
+    CHECK(compression_only(995.0, rho0, 990.0, div, dt) == Approx(50));
+    CHECK(starting(995.0, rho0, 990.0, div, dt) == Approx(50));
+    // expanded below its starting density: only the starting-density source pulls it back
+    CHECK(compression_only(985.0, rho0, 990.0, div, dt) == Approx(50));
+    CHECK(starting(985.0, rho0, 990.0, div, dt) == Approx(50 + 5 * scale));
+    // an interior particle (rho_start = rho0) is held both ways
+    CHECK(starting(997.0, rho0, rho0, div, dt) == Approx(50 + 3 * scale));
+}
 
 TEST_CASE("A composition that restates one policy builds a solver that runs with it", "[composition]") {
     // The derived composition's shifting is active from its options; everything else is the validated solver's.

@@ -182,12 +182,11 @@ double incident_change(bool absorbing) {
 
 }  // namespace
 
-TEST_CASE("wave flume: active absorption at the paddle keeps the incident wave", "[validation][wave-flume][!mayfail][shared-run][run-wave-absorption-on]") {
+TEST_CASE("wave flume: active absorption at the paddle keeps the incident wave", "[validation][wave-flume][shared-run][run-wave-absorption-on]") {
     CHECK(std::abs(incident_change(true)) <= 0.10);
 }
 
-// Not met with isph::Waves at dx = 0.05 m (docs/wave_flume.md): [!mayfail].
-TEST_CASE("wave flume: without absorption the re-reflected wave changes the incident one", "[validation][wave-flume][!mayfail][shared-run][run-wave-absorption-off]") {
+TEST_CASE("wave flume: without absorption the re-reflected wave changes the incident one", "[validation][wave-flume][shared-run][run-wave-absorption-off]") {
     CHECK(std::abs(incident_change(false)) > 0.10);
 }
 

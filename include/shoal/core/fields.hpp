@@ -48,6 +48,7 @@ SHOAL_DEFINE_FIELD(DensityOld, density_old, "density_old", Scalar);
 SHOAL_DEFINE_FIELD(Acceleration, acceleration, "acceleration", Vec<Scalar, Dim>);
 SHOAL_DEFINE_FIELD(DensityRate, density_rate, "density_rate", Scalar);
 SHOAL_DEFINE_FIELD(FreeSurface, free_surface, "free_surface", std::uint8_t);
+SHOAL_DEFINE_FIELD(StartingDensity, starting_density, "starting_density", Scalar);
 
 }  // namespace field
 

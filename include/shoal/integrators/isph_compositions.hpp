@@ -10,7 +10,7 @@
 /// | `rheology`        | Rheology (rheology/concepts.hpp), or Phases<> | Newtonian, Bingham, Cross, ..., Phases<Newtonian, Cross> |
 /// | `pressure_solver` | PressureSolver (pressure/concepts.hpp)        | EigenBiCGSTAB<P>, RestartedGMRES<P>, JacobiRelaxation |
 /// | `viscous`         | ViscousOperator (operators/concepts.hpp)      | MorrisViscosity, StressDivergence, ImplicitMorrisViscosity |
-/// | `source`          | PressureSource                                | DensityInvariantSource, DivergenceFreeSource, StabilisedSource |
+/// | `source`          | PressureSource                                | DensityInvariantSource, DivergenceFreeSource, StabilisedSource, StartingDensitySource |
 /// | `free_surface`    | FreeSurfaceDetection (boundary/concepts.hpp)  | DensityRatioSurface, PositionDivergenceSurface, NoFreeSurface |
 /// | `shifting`        | ParticleShifting (integrators/concepts.hpp)   | NoShifting, FickianShifting |
 /// | `laplacian`       | PpeLaplacian                                  | MorrisLaplacian, ConsistentLaplacian |
@@ -103,9 +103,12 @@ struct Consistent {
 /// \brief The validated composition for water waves (docs/wave_flume.md): `Consistent` with
 /// beta = 1/2, whose step is neutral for an oscillation (the amplification factor
 /// sqrt(1 - (beta - 1/2)(omega dt)^2) is 1; the paper's beta = 1 takes exp(-pi omega dt / 2) of a
-/// wave's amplitude per period). No shifting: Fickian shifting (Lind et al. 2012) halves the loss
-/// of a steep wave (H/L 0.057) at 15 particles per depth but damps a gentle one (H/L 0.024).
+/// wave's amplitude per period), and the source whose density term undoes expansion against each
+/// particle's starting density (`StartingDensitySource`: compression-only, a wave's fluid expands
+/// and the free-surface flags spread down). No shifting: Fickian shifting (Lind et al. 2012)
+/// halves the loss of a steep wave (H/L 0.057) at 15 particles per depth but damps a gentle one.
 struct Waves : Consistent {
+    using source = StartingDensitySource;
     static constexpr double predictor_fraction = 0.5;
 };
 

@@ -20,11 +20,13 @@
 /// `ThreeStepISPH<2>` is the validated `isph::Consistent`; `ThreeStepISPH<2, double, isph::Paper>`
 /// the paper's; `struct MyBeach : isph::Consistent { using rheology = WaterSand; };` changes one policy.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -97,7 +99,10 @@ public:
                   "shoal: an explicit (relaxation) pressure solver needs MorrisLaplacian: it diverges on ConsistentLaplacian's rows");
 
     using vec_type = Vec<Scalar, Dim>;
-    using fields = FieldList<field::PositionOld, field::VelocityOld, field::FreeSurface>;
+    // A source that measures the density against each particle's starting density carries it.
+    using fields = std::conditional_t<source_type::needs_starting_density,
+                                      FieldList<field::PositionOld, field::VelocityOld, field::FreeSurface, field::StartingDensity>,
+                                      FieldList<field::PositionOld, field::VelocityOld, field::FreeSurface>>;
     using particles_type = ParticlesFor<Dim, Scalar, fields>;
     using state_type = State<particles_type>;
     using Neighbourhood_t = Neighbourhood<Dim, Scalar, kernel_type, search_type>;
@@ -261,7 +266,20 @@ public:
         weights_.resize(p.size());
         hood_.update(p[field::position]);
         hood_.check_coincident(p.size(), static_cast<Scalar>(coincident_fraction * options_.sph.dx));
-        if (state.step == 0) density(p[field::mass], p[field::density]);
+        if (state.step == 0) {
+            density(p[field::mass], p[field::density]);
+            if constexpr (source_type::needs_starting_density) {
+                // rho_start: the summation density as built, at most the phase's rho0 (walls: rho0).
+                const auto table = phases();
+                const auto rho = p[field::density];
+                auto start = p[field::starting_density];
+                for (std::size_t i = 0; i < p.size(); ++i) {
+                    const auto rho0 = static_cast<Scalar>(p[field::kind][i] == ParticleKind::fluid ? table.rho0(p[field::phase][i])
+                                                                                                   : options_.sph.rho0);
+                    start[i] = p[field::kind][i] == ParticleKind::fluid ? std::min(rho0, rho[i]) : rho0;
+                }
+            }
+        }
         initialised_ = true;
     }
 
@@ -400,6 +418,7 @@ private:
                                 vec_type(dt * options_.sph.gravity), rows_.consistent_rows(), std::span<Scalar>(divergence_));
         typename PpeSystem<Dim, Scalar>::Inputs in{.surface = surface,
                                                    .divergence = divergence_,
+                                                   .starting_density = starting_density(p),
                                                    .dt = dt,
                                                    .eta_sq = eta_sq(),
                                                    .step = step,
@@ -438,6 +457,13 @@ private:
             if (options_.shifting.active())
                 options_.shifting.apply(hood_, weights_, x, std::span<const vec_type>(v_old), std::span<const std::uint8_t>(p[field::free_surface]),
                                         dt, options_.sph.dx, scratch_);
+    }
+
+    [[nodiscard]] static std::span<const Scalar> starting_density(const particles_type& p) {
+        if constexpr (source_type::needs_starting_density)
+            return p[field::starting_density];
+        else
+            return {};
     }
 
     [[nodiscard]] Scalar eta_sq() const { return options_.sph.eta_sq_factor * options_.sph.h() * options_.sph.h(); }

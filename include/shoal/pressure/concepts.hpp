@@ -13,8 +13,9 @@
 /// - `PressureSolver`: `validate()`, `is_iterative_krylov` (false for a relaxation that needs
 ///   diagonally dominant rows) and `solve<double>(n, row, b, x) -> SolveReport`, optionally with a
 ///   fifth argument, the previous solve's index of each unknown (`std::span<const int>`);
-/// - `PressureSource`: `validate()`, `needs_velocity_divergence`, and `s(rho*, rho0, div V**, dt)`,
-///   the right-hand side s_i of \f$ \nabla\cdot(\nabla P/\rho^*) = s_i \f$;
+/// - `PressureSource`: `validate()`, `needs_velocity_divergence`, `needs_starting_density`, and
+///   `s(rho*, rho0, rho_start, div V**, dt)`, the right-hand side s_i of
+///   \f$ \nabla\cdot(\nabla P/\rho^*) = s_i \f$;
 /// - `PpeLaplacian`: `validate()`, `consistent`, `name`, and a nested `Rows<Dim, Scalar>` that builds the
 ///   fluid rows (see pressure/ppe_system.hpp for the order in which they are called).
 
@@ -79,7 +80,8 @@ template <class S>
 concept PressureSource = requires(const S& source, double value) {
     source.validate();
     { S::needs_velocity_divergence } -> std::convertible_to<bool>;
-    { source(value, value, value, value) } -> std::convertible_to<double>;
+    { S::needs_starting_density } -> std::convertible_to<bool>;
+    { source(value, value, value, value, value) } -> std::convertible_to<double>;
 };
 
 /// \brief A PPE operator policy (see the file comment and pressure/laplacian.hpp).

@@ -48,6 +48,7 @@ public:
     struct Inputs {
         std::span<const unsigned char> surface;  ///< free-surface flags
         std::span<const Scalar> divergence;      ///< div V** (for sources that need it)
+        std::span<const Scalar> starting_density;  ///< rho_start (for sources that need it; empty: rho0)
         Scalar dt = 0;
         Scalar eta_sq = 0;
         std::size_t step = 0;   ///< the step's number and start time, only to name a failure
@@ -75,7 +76,9 @@ public:
             Hood::parallel_for(nu, [&](std::size_t k) {
                 const std::size_t i = particle_of_[k];
                 b[static_cast<Eigen::Index>(k)] = k == pinned ? Scalar(0)
-                                                  : w.is_fluid[i] ? -source(w.rho_force[i], w.rho0[i], in.divergence[i], in.dt)
+                                                  : w.is_fluid[i] ? -source(w.rho_force[i], w.rho0[i],
+                                                                            in.starting_density.empty() ? w.rho0[i] : in.starting_density[i],
+                                                                            in.divergence[i], in.dt)
                                                                   : wall_row_scale_[i] * walls.hydrostatic[i];
                 x[static_cast<Eigen::Index>(k)] = P[i];
             });
