@@ -62,9 +62,9 @@ struct StabilisedSource {
 /// at most rho0): \f$ s_i = \nabla\cdot V^{**}_i/\Delta t + \gamma\,e_i/(\rho_0\,\Delta t^2) \f$ with
 /// e_i = rho0 - rho*_i where rho*_i > rho0, rho_start,i - rho*_i where rho*_i < rho_start,i, else 0.
 /// Compression-only, the density term rectifies the zero-mean density fluctuations of a moving
-/// lattice into a steady expansion (a wave's channel: the deep fluid at 0.989 rho0 after 6
-/// periods, the free-surface flags 8 rows deep); against rho0 both ways it reads the kernel's
-/// truncation below the surface as expansion. A particle's starting density holds that
+/// lattice into a steady expansion, and the free-surface flags spread down (docs/wave_flume.md,
+/// "ISPH's volume"); against rho0 both ways it reads the kernel's truncation below the surface
+/// as expansion. A particle's starting density holds that
 /// truncation, and in a wave that does not break particles keep their depth under the surface
 /// (to first order in the steepness), so the two-sided term sees only the expansion. Where
 /// particles change their depth (a dam break, a breaking wave), fluid from the interior that

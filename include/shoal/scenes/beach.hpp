@@ -103,7 +103,7 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     if (dx > g.depth / 4) throw_invalid("dx", dx, "<= depth / 4 = " + detail::to_text(g.depth / 4) + " m");
     const double top = g.depth + g.freeboard, skin = layers * dx;
     std::vector<V> water, sand, walls, piston;
-    std::vector<double> water_height;  // each water particle's vertical spacing dy
+    std::vector<double> water_spacing;  // each water particle's vertical spacing dy
     const auto nx = static_cast<long>(std::ceil((g.length + 2 * skin) / dx));
     const auto ny = static_cast<long>(std::ceil((top + skin) / dx));
     for (long i = 0; i < nx; ++i) {
@@ -138,7 +138,7 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
         const double dy = water_depth / static_cast<double>(rows);
         for (long k = 0; k < rows; ++k) {
             water.push_back(V(static_cast<S>(x), static_cast<S>(g.bed(x) + (static_cast<double>(k) + 0.5) * dy)));
-            water_height.push_back(dy);
+            water_spacing.push_back(dy);
         }
     }
     BeachScene scene;
@@ -151,7 +151,7 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     const std::size_t first_water =
         detail::append_points(particles, water, sdx, static_cast<S>(rho_water), ParticleKind::fluid, 0, static_cast<S>(water_mass));
     for (std::size_t k = 0; k < water.size(); ++k)
-        particles[field::mass][first_water + k] = static_cast<S>(column_mass * water_height[k] / dx);
+        particles[field::mass][first_water + k] = static_cast<S>(column_mass * water_spacing[k] / dx);
     detail::append_points(particles, sand, sdx, static_cast<S>(rho_sand), ParticleKind::fluid, 1, static_cast<S>(sand_mass));
     detail::append_points(particles, walls, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0, static_cast<S>(water_mass));
     const std::size_t first = detail::append_points(particles, piston, sdx, static_cast<S>(rho_water), ParticleKind::wall, 0,
