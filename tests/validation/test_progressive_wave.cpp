@@ -40,10 +40,13 @@ struct Propagation {
     double amplitude_ratio;  // |C(t_end)| / |C(0)|
     double predicted_ratio;  // product of the step's amplification factors
     double frequency_ratio;  // the mode's mean angular frequency over the dispersion relation's
+    double deep_density;     // mean rho* / rho0 of the fluid more than 4 h below the still surface
+    double flag_rows;        // free-surface flags per lattice column (ISPH; 0 for WCSPH)
 };
 
+// The channel's wave over `periods` periods (0: over 3 L / c_g).
 template <class Solver>
-Propagation propagate(double dx, double height) {
+Propagation propagate(double dx, double height, double periods = 0) {
     constexpr double depth = 0.6, g = 9.81;
     typename Solver::Options o;
     o.sph.dx = dx;
@@ -59,7 +62,8 @@ Propagation propagate(double dx, double height) {
     const auto channel = shoal::build_periodic_wave<Solver>(state, o, {.height = height, .period = 1.2, .depth = depth});
     Solver solver(o, channel.domain);
     shoal::WaveMode mode(channel, state.particles);
-    const double t_end = channel.three_wavelengths_time(), omega = channel.omega;
+    const double omega = channel.omega;
+    const double t_end = periods > 0 ? periods * 2 * std::numbers::pi / omega : channel.three_wavelengths_time();
     double log_lambda = 0;
     while (state.time < t_end) {
         const double dt = shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state));
@@ -67,36 +71,19 @@ Propagation propagate(double dx, double height) {
         solver.step(state, dt);
         mode.observe(state.particles);
     }
-    return {mode.amplitude_ratio(), std::exp(log_lambda), mode.frequency_ratio(state.time)};
-}
-
-struct Volume {
-    double deep_density;  // mean rho* / rho0 of the fluid more than 4 h below the still surface
-    double flag_rows;     // free-surface flags per lattice column
-};
-
-template <class Solver>
-Volume after_periods(double dx, double height, double periods) {
-    constexpr double depth = 0.6;
-    typename Solver::Options o;
-    o.sph.dx = dx;
-    typename Solver::state_type state;
-    const auto channel = shoal::build_periodic_wave<Solver>(state, o, {.height = height, .period = 1.2, .depth = depth});
-    Solver solver(o, channel.domain);
-    while (state.time < periods * 2 * std::numbers::pi / channel.omega)
-        solver.step(state, shoal::choose_time_step(shoal::AdaptiveTimeStep{}, solver.limits(state)));
     const auto& p = state.particles;
     double deep = 0;
     std::size_t n_deep = 0, flags = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p[shoal::field::kind][i] != shoal::ParticleKind::fluid) continue;
-        flags += p[shoal::field::free_surface][i] != 0;
+        if constexpr (Solver::particles_type::has(shoal::field::free_surface)) flags += p[shoal::field::free_surface][i] != 0;
         if (p[shoal::field::position][i][1] < depth - 4 * o.sph.h()) {
             deep += p[shoal::field::density][i] / o.sph.rho0;
             ++n_deep;
         }
     }
-    return {deep / static_cast<double>(n_deep), static_cast<double>(flags) / (channel.length / dx)};
+    return {mode.amplitude_ratio(), std::exp(log_lambda), mode.frequency_ratio(state.time), deep / static_cast<double>(n_deep),
+            static_cast<double>(flags) / (channel.length / dx)};
 }
 
 // isph::Waves with the validated composition's compression-only source.
@@ -109,8 +96,8 @@ struct CompressionOnlyWaves : shoal::isph::Waves {
 TEST_CASE("ISPH progressive wave in a periodic channel: isph::Waves keeps its volume over six periods, the compression-only "
           "source lets it expand",
           "[validation][isph][waves]") {
-    const Volume waves = after_periods<shoal::ThreeStepISPH<2, double, shoal::isph::Waves>>(0.04, 0.12, 6);
-    const Volume compression_only = after_periods<shoal::ThreeStepISPH<2, double, CompressionOnlyWaves>>(0.04, 0.12, 6);
+    const Propagation waves = propagate<shoal::ThreeStepISPH<2, double, shoal::isph::Waves>>(0.04, 0.12, 6);
+    const Propagation compression_only = propagate<shoal::ThreeStepISPH<2, double, CompressionOnlyWaves>>(0.04, 0.12, 6);
     std::printf("ISPH progressive wave (dx = 0.04 m, H = 0.12 m) after 6 periods: isph::Waves (starting-density source) deep fluid "
                 "at %.4f rho0 (limit 1 +- 0.003), free-surface flags %.2f rows deep (limit 2.5); compression-only source %.4f rho0 "
                 "(expanded: below 0.995), %.2f rows\n",

@@ -273,11 +273,9 @@ public:
                 const auto table = phases();
                 const auto rho = p[field::density];
                 auto start = p[field::starting_density];
-                for (std::size_t i = 0; i < p.size(); ++i) {
-                    const auto rho0 = static_cast<Scalar>(p[field::kind][i] == ParticleKind::fluid ? table.rho0(p[field::phase][i])
-                                                                                                   : options_.sph.rho0);
-                    start[i] = p[field::kind][i] == ParticleKind::fluid ? std::min(rho0, rho[i]) : rho0;
-                }
+                for (std::size_t i = 0; i < p.size(); ++i)
+                    start[i] = p[field::kind][i] == ParticleKind::fluid ? std::min(static_cast<Scalar>(table.rho0(p[field::phase][i])), rho[i])
+                                                                       : options_.sph.rho0;
             }
         }
         initialised_ = true;
