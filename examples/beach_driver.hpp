@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <sys/wait.h>
+
 #include <shoal/boundary/wave_maker.hpp>
 #include <shoal/integrators/three_step_isph.hpp>
 #include <shoal/integrators/wcsph.hpp>
@@ -21,6 +23,7 @@
 #include <shoal/kernels/quintic_spline.hpp>
 #include <shoal/run.hpp>
 #include <shoal/scenes/beach_flume.hpp>
+#include <shoal/scenes/coastal_measures.hpp>
 
 #include "driver_cli.hpp"
 #include "run_control_options.hpp"
@@ -35,11 +38,12 @@ struct Options : examples::RunControl {
     double wave_amplitude = 1.0, wave_period = 1.0;  // --paper-piston: u(t) = A sin(2 pi t / T)
     double wave_height = 0.1;  // the target wave: the stroke from wave-maker theory
     bool paper_piston = false;
-    std::string wave_theory = "linear", absorption = "off";
+    std::string wave_theory = "linear", absorption = "on";
     double ramp_periods = 2;
     double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1;
     std::optional<double> dt;
-    bool no_pictures = false, still = false;
+    bool no_pictures = false, still = false, animate = false;
+    double vertical_exaggeration = 1;  // the snapshots' (plot_beach.py reads it from run.toml)
 };
 
 inline std::vector<double> parse_gauges(const std::string& text, double length) {
@@ -150,13 +154,17 @@ inline double wave_driven_rms_change(const ControlProfiles& c, const shoal::Sand
 // Every check that needs no particles, before anything is built or written (the flume's
 // constructor checks the geometry against dx again). The option fuzzer (tests/fuzz) calls it.
 inline void check_options(const Options& opt) {
-    if (opt.paper_piston)
+    if (opt.paper_piston) {
         wave_maker(opt).validate();
-    else
+    } else {
         target_wave_maker(opt).validate();
+        if (!opt.still) shoal::check_paddle_travel(opt.geometry, target_wave_maker(opt));
+    }
     run_options(opt).validate();
     parse_gauges(opt.gauges, opt.geometry.length);
     if (!(opt.vtu_every > 0)) shoal::throw_invalid("option --vtu-every", opt.vtu_every, "> 0 s");
+    if (opt.animate && opt.no_pictures)
+        shoal::throw_invalid("option --animate", std::string("with --no-pictures"), "without --no-pictures (the animation is made of the snapshots)");
     opt.geometry.validate();
     opt.materials.validate();
 }
@@ -172,9 +180,13 @@ inline std::optional<ControlProfiles> load_control(const Options& opt) {
 
 // The pictures: snapshots coloured by phase, by plot_beach.py (matplotlib, meshio). A missing
 // plotter is a warning: the CSV files are the result, the pictures a convenience.
+// With --animate the plotter also makes animation.mp4 (Debian's ffmpeg; exit code 4 without it).
 inline void draw_snapshots(const char* program, const Options& opt) {
     const std::string cmd = "/usr/bin/python3 \"" SHOAL_BEACH_PLOT_SCRIPT "\" snapshots \"" + opt.out + "\" > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0)
+    const int status = std::system(cmd.c_str());
+    if (status != 0 && WIFEXITED(status) && WEXITSTATUS(status) == 4)
+        std::fprintf(stderr, "%s: warning: could not make animation.mp4 (needs Debian's ffmpeg); the snapshots are drawn\n", program);
+    else if (status != 0)
         std::fprintf(stderr, "%s: warning: could not draw the snapshots (needs python3-matplotlib, python3-meshio)\n", program);
 }
 
@@ -195,6 +207,136 @@ void configure(typename Solver::Options& o, const Options& opt) {
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
 }
+
+// The coastal outputs (include/shoal/scenes/coastal_measures.hpp). At every output: runup.csv,
+// surface.csv (the elevation at stations every 2 dx), features.csv (bars, berms and troughs of
+// the bed change, prominence >= dx/2), and with a seawall scour.csv (within a wavelength of its
+// face, lowering >= dx/4) and overtopping.csv. At the end, from surface.csv and runup.csv as
+// written (so that a run continued from a checkpoint ends as the same run made in one go):
+// envelope.csv and the `coastal:` line, each station over its steady_window (from a period after
+// the ramped wave train reached it at the group velocity, to the end); the run-up from the
+// shoreline's (or the wall's) window.
+template <class Flume>
+class CoastalOutputs {
+public:
+    CoastalOutputs(const Flume& flume, const Options& opt, const std::filesystem::path& out, std::optional<double> t_restart)
+        : flume_(flume),
+          opt_(opt),
+          out_(out),
+          runup_csv_(shoal::CsvWriter::open(out / "runup.csv", "t,runup_x,runup_z", t_restart)),
+          surface_csv_(shoal::CsvWriter::open(out / "surface.csv", "t,x,eta", t_restart)),
+          features_csv_(shoal::CsvWriter::open(out / "features.csv", "t,kind,x,height", t_restart)),
+          meter_(flume.wall_landward_x()) {
+        const auto& g = flume.geometry();
+        const double dx = flume.dx();
+        reach_ = g.has_seawall() ? std::min(g.seawall, g.shoreline()) : g.shoreline();
+        const double end = g.has_seawall() ? g.seawall : g.length;
+        stations_ = {.first = 2 * dx, .spacing = 2 * dx, .count = static_cast<std::size_t>(std::floor((end - 4 * dx) / (2 * dx) + 1e-9))};
+        wave_ = {.height = opt.wave_height, .period = opt.wave_period, .depth = g.depth};
+        const auto& wave = wave_;
+        ramp_ = opt.paper_piston ? 0.0 : opt.ramp_periods;
+        window_start_ = shoal::steady_window(wave, ramp_, still_depth(), reach_, dx, 0).start;
+        if (g.has_seawall()) {
+            scour_csv_.emplace(shoal::CsvWriter::open(out / "scour.csv", "t,max_depth,x_of_max,extent", t_restart));
+            overtopping_csv_.emplace(shoal::CsvWriter::open(out / "overtopping.csv", "t,volume", t_restart));
+            shoal::waves::LinearWave at_wall = wave;
+            at_wall.depth = std::max(dx, g.depth - g.bed(g.seawall));
+            scour_window_ = at_wall.length();
+            if (t_restart) {
+                const auto rows = shoal::read_csv_numbers(out / "overtopping.csv", "t,volume");
+                meter_.resume(flume.state().particles, rows.empty() ? 0.0 : rows.back()[1]);
+            }
+        }
+    }
+
+    void record(double t, const shoal::SandProfile& profile) {
+        const auto& g = flume_.geometry();
+        const double dx = flume_.dx();
+        const auto up = flume_.run_up();
+        runup_csv_.row(t, up.x, up.z);
+        const auto eta = flume_.surface_elevations(stations_);
+        for (std::size_t k = 0; k < eta.size(); ++k) surface_csv_.row(t, stations_.x(k), eta[k]);
+        const double end = g.has_seawall() ? g.seawall : g.length;
+        for (const auto& f : shoal::profile_features(flume_.initial_profile(), profile, g.shoreline(), 0.5 * dx, g.toe, end))
+            features_csv_.row(t, shoal::feature_name(f.kind), f.x, f.height);
+        if (!g.has_seawall()) return;
+        const auto scour = shoal::toe_scour(flume_.initial_profile(), profile, g.seawall, scour_window_, 0.25 * dx);
+        scour_csv_->row(t, scour.max_depth, scour.x_of_max, scour.extent);
+        overtopping_csv_->row(t, meter_.update(flume_.state().particles, [this](std::size_t i) { return flume_.particle_area(i); }));
+    }
+
+    void finish() const {
+        const auto& g = flume_.geometry();
+        const double dx = flume_.dx();
+        std::vector<shoal::GaugeRecord> records(stations_.count);
+        for (std::size_t k = 0; k < records.size(); ++k) records[k].x = stations_.x(k);
+        double t_last = 0;
+        for (const auto& row : shoal::read_csv_numbers(out_ / "surface.csv", "t,x,eta")) {
+            const double k = std::round((row[1] - stations_.first) / stations_.spacing);
+            if (k < 0 || k >= static_cast<double>(records.size())) continue;
+            records[static_cast<std::size_t>(k)].t.push_back(row[0]);
+            records[static_cast<std::size_t>(k)].eta.push_back(row[2]);
+            t_last = std::max(t_last, row[0]);
+        }
+        const auto rows = shoal::wave_envelope(records, still_depth(), opt_.wave_period, [&](double x) {
+            return shoal::steady_window(wave_, ramp_, still_depth(), x, dx, t_last + 1e-9);
+        });
+        auto envelope = shoal::CsvWriter::open(out_ / "envelope.csv", "x,still_depth,wave_height,mean_level,min_depth,window_start", std::nullopt);
+        for (const auto& r : rows) envelope.row(r.x, r.still_depth, r.wave_height, r.mean_level, r.min_depth, r.window_start);
+        const auto breaking = shoal::breaking_point(rows, g.toe, reach_, 2 * dx, opt_.wave_period);
+        const auto setup = shoal::wave_setup(rows, 0.5 * dx);
+        std::vector<double> t, z;
+        for (const auto& row : shoal::read_csv_numbers(out_ / "runup.csv", "t,runup_x,runup_z")) {
+            t.push_back(row[0]);
+            z.push_back(row[2]);
+        }
+        const auto runup = shoal::run_up_statistics(t, z, window_start_, opt_.wave_period);
+        // The reflection coefficient over the flat bottom (Goda & Suzuki): gauges at toe/2 and a
+        // quarter wavelength further, once the wave reflected from the shoreline (or the wall)
+        // has come back to them.
+        double reflection = NAN;
+        const auto k1 = static_cast<std::size_t>(std::max(0.0, std::round((0.5 * g.toe - stations_.first) / stations_.spacing)));
+        const auto k2 = k1 + static_cast<std::size_t>(std::max(1.0, std::round(0.25 * wave_.length() / stations_.spacing)));
+        if (k2 < records.size() && records[k2].x < g.toe) {
+            const double back = shoal::travel_time(wave_, still_depth(), reach_, dx) - shoal::travel_time(wave_, still_depth(), records[k1].x, dx);
+            reflection = shoal::reflection_coefficient(wave_, records[k1], records[k2], {window_start_ + back, t_last + 1e-9});
+        }
+        const auto value = [](bool found, double v) { return found ? v : NAN; };
+        std::string line = "coastal: window_start=" + text(window_start_) + " breaking_x=" + text(value(breaking.found, breaking.at.x)) +
+                           " breaking_depth=" + text(value(breaking.found, breaking.at.depth)) +
+                           " breaking_height=" + text(value(breaking.found, breaking.at.height)) +
+                           " breaker_index=" + text(value(breaking.found, breaking.at.index)) + " setup=" + text(setup.level) +
+                           " setup_x=" + text(setup.x) + " runup_r2=" + text(runup.r2) + " runup_max=" + text(runup.max) +
+                           " runup_events=" + std::to_string(runup.events) + " reflection=" + text(reflection);
+        if (g.has_seawall()) {
+            const auto toe = shoal::toe_scour(flume_.initial_profile(), flume_.profile(), g.seawall, scour_window_, 0.25 * dx);
+            line += " scour_max_depth=" + text(toe.max_depth) + " scour_x=" + text(toe.x_of_max) + " scour_extent=" + text(toe.extent) +
+                    " overtopping_volume=" + text(meter_.volume());
+        }
+        std::fprintf(stderr, "%s\n", line.c_str());
+    }
+
+private:
+    [[nodiscard]] std::function<double(double)> still_depth() const {
+        const auto g = flume_.geometry();
+        return [g](double x) { return std::max(0.0, g.depth - g.bed(x)); };
+    }
+    static std::string text(double v) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%.6g", v);
+        return buffer;
+    }
+
+    const Flume& flume_;
+    const Options& opt_;
+    std::filesystem::path out_;
+    shoal::CsvWriter runup_csv_, surface_csv_, features_csv_;
+    std::optional<shoal::CsvWriter> scour_csv_, overtopping_csv_;
+    shoal::OvertoppingMeter meter_;
+    shoal::StationRow stations_;
+    shoal::waves::LinearWave wave_;
+    double ramp_ = 0, reach_ = 0, window_start_ = 0, scour_window_ = 1;
+};
 
 template <class Solver>
 int simulate(const char* program, const Options& opt, const std::optional<ControlProfiles>& control) {
@@ -242,6 +384,7 @@ int simulate(const char* program, const Options& opt, const std::optional<Contro
                                               "rms_change_submerged,max_change_submerged,rms_change_dry,max_change_dry" +
                                                   std::string(control ? ",wave_driven_rms_change" : ""),
                                               t_restart);
+    CoastalOutputs<shoal::BeachFlume<Solver>> coastal(flume, opt, out, t_restart);
     auto series = shoal::PvdSeries::open(out / "particles.pvd", t_restart);
     double next_vtu = t_restart ? shoal::detail::next_multiple(*t_restart, opt.vtu_every) : 0.0;
     bool skip_first = t_restart.has_value();  // the resumed state's rows are already in the files
@@ -268,6 +411,7 @@ int simulate(const char* program, const Options& opt, const std::optional<Contro
             metrics(wave_driven_rms_change(*control, flume.initial_profile(), profile, s.time));
         else
             metrics();
+        coastal.record(s.time, profile);
         if (s.time >= next_vtu - 1e-9 || s.time >= opt.t_end - 1e-9) {
             const std::string name = "particles_" + std::to_string(series.size()) + ".vtu";
             shoal::write_vtu(out / name, s.particles);
@@ -276,9 +420,10 @@ int simulate(const char* program, const Options& opt, const std::optional<Contro
         }
     });
     if (!opt.no_pictures) draw_snapshots(program, opt);
-    std::fprintf(stderr, "%s: outputs in %s: gauges.csv, profile.csv, metrics.csv, particles.pvd, snapshot_*.png\n", program,
-                 opt.out.c_str());
+    std::fprintf(stderr, "%s: outputs in %s: gauges.csv, profile.csv, metrics.csv, runup.csv, surface.csv, features.csv, envelope.csv%s, "
+                 "particles.pvd, snapshot_*.png\n", program, opt.out.c_str(), opt.geometry.has_seawall() ? ", scour.csv, overtopping.csv" : "");
     std::fprintf(stderr, "%s\n", summary.line().c_str());
+    coastal.finish();
     return 0;
 }
 
@@ -337,8 +482,7 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .number("ramp-periods", opt.ramp_periods, "COUNT", "periods over which the piston's motion ramps up", 0.0, 100.0)
         .choice("absorption", opt.absorption,
                 "active absorption at the piston (its velocity corrected by the elevation measured at its face), so that waves "
-                "reflected from the beach leave the flume; experimental here: at --quick water leaks under the piston after 4-7 s "
-                "(docs/beach.md)",
+                "reflected from the beach leave the flume (Schaffer & Klopman 2000; docs/beach.md)",
                 {"on", "off"})
         .flag("paper-piston", opt.paper_piston,
               "the paper's piston law instead, u = A sin(2 pi t / T), no ramp, no absorption: with A = 1 m/s, T = 1 s in 0.6 m "
@@ -351,6 +495,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .number("sand-thickness", g.sand_thickness, "METRES", "sand layer over the rigid slope, vertical (0: sand fills the wedge)", 0.0,
                 100.0)
         .number("freeboard", g.freeboard, "METRES", "wall height above still water", 1e-3, 100.0)
+        .number("paddle-travel", g.paddle_travel, "METRES", "how far the fixed bottom reaches behind the piston's rest face (at least "
+                "its backward travel, half the stroke)", 0.0, 100.0)
         .number("dx", opt.dx, "METRES", "particle spacing, rounded to the nearest divisor of --depth (at most depth / 4)", 1e-4, 10.0)
         .optional_number("dt", opt.dt, "SECONDS", "fixed time step (none: adaptive; the paper: 2e-5)", 1e-9, 1.0)
         .number("t-end", opt.t_end, "SECONDS", "simulated time", 1e-6, 1e5)
@@ -358,15 +504,24 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .number("vtu-every", opt.vtu_every, "SECONDS", "simulated time between particle snapshots (VTU and PNG)", 1e-6, 1e5)
         .text("gauges", opt.gauges, "LIST", "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
         .number("alpha", opt.alpha, "NUMBER", "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0);
-    examples::declare_run_control(cli, opt, 1e5).flag("no-pictures", opt.no_pictures, "skip the PNG snapshots");
+    examples::declare_run_control(cli, opt, 1e5)
+        .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots")
+        .number("vertical-exaggeration", opt.vertical_exaggeration, "FACTOR", "the snapshots' vertical scale over their horizontal one",
+                1.0, 100.0)
+        .flag("animate", opt.animate, "also animation.mp4 from the snapshots, one simulated second per second (needs Debian's ffmpeg)");
     if (g.has_seawall())
         cli.number("seawall-x", g.seawall, "METRES", "seaward face of the seawall, from the wave-maker", 0.0, 1e3);
     cli.footer("gauges.csv (t,x,eta), profile.csv (t,x,y), metrics.csv (t, eroded_area, deposited_area, max_erosion_depth, "
                "shoreline_x, rms_profile_change, sand_particles, sand_mass_change, water_mean_density_error, max_profile_change, "
                "rms_change_submerged, max_change_submerged, rms_change_dry, max_change_dry: the last four seaward of the "
-               "still-water shoreline from the toe, and landward of it; with --control, wave_driven_rms_change), particles.pvd with particles_*.vtu, "
-               "snapshot_*.png, run.toml (the options of the run), checkpoint.bin (with --checkpoint-every or on a signal); the "
-               "summary line on stderr",
+               "still-water shoreline from the toe, and landward of it; with --control, wave_driven_rms_change), runup.csv (t,runup_x,runup_z: "
+               "the landward-most wet point, z above still water), surface.csv (t,x,eta at stations every 2 dx), features.csv "
+               "(t,kind,x,height: bars, berms and troughs of the bed change), envelope.csv (x,still_depth,wave_height,mean_level,"
+               "min_depth,window_start: each station over its window of steady waves), for the seawall scour.csv (t,max_depth,x_of_max,extent) and overtopping.csv "
+               "(t,volume: m^3 per m of wall, cumulative), particles.pvd with particles_*.vtu, "
+               "snapshot_*.png (with --animate animation.mp4), run.toml (the options of the run), checkpoint.bin (with --checkpoint-every or on a signal); on "
+               "stderr the summary line and the coastal: line (breaking point, set-up, run-up R2% and maximum; seawall: toe scour, "
+               "overtopping; docs/beach.md)",
                {std::string(program) + " --quick", std::string(program) + " --sand-law paper --tau-b 750 --threads 2 --out smooth_beach"});
     if (!cli.parse(argc, argv)) return false;
     m.sand_law = opt.sand_law == "yield" ? shoal::SandLaw::yield : shoal::SandLaw::paper;

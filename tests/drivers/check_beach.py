@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """The beach drivers' public contract: bad options exit with code 2, name the option and write
-nothing; a short run writes gauges.csv (t,x,eta), profile.csv (t,x,y), metrics.csv, the ParaView
-series and the PNG snapshots, and ends with the summary line; plot_beach.py overlays profiles.
+nothing; a short run writes gauges.csv (t,x,eta), profile.csv (t,x,y), metrics.csv, the coastal
+outputs (runup.csv, surface.csv, features.csv, envelope.csv; the seawall's scour.csv and
+overtopping.csv), the ParaView series and the PNG snapshots, and ends with the summary line and
+the coastal: line; plot_beach.py overlays profiles.
 
 usage: check_beach.py OPEN_BEACH SEAWALL PLOT_BEACH_PY WORK_DIR
 """
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -46,6 +49,9 @@ bad = [  # (driver, arguments, text the message must contain)
     (open_beach, ["--viscous-step", "crank-nicolson"], "--viscous-step"),
     (open_beach, ["--absorption", "maybe"], "--absorption"),
     (open_beach, ["--control", "/nonexistent_still_run"], "--control"),
+    (open_beach, ["--animate", "--no-pictures"], "--animate"),
+    (open_beach, ["--paddle-travel", "0.01"], "--paddle-travel"),     # less than the piston's backward travel
+    (open_beach, ["--vertical-exaggeration", "0.5"], "--vertical-exaggeration"),
 ]
 for k, (exe, args, needle) in enumerate(bad):
     out = work / f"bad_{k}"
@@ -68,6 +74,24 @@ for exe in (open_beach, seawall):
         path = out / file
         first = path.read_text().splitlines()[0] if path.exists() else ""
         report(first.startswith(header), f"{name} {file} header", first)
+    coastal_files = [("runup.csv", "t,runup_x,runup_z"), ("surface.csv", "t,x,eta"), ("features.csv", "t,kind,x,height"),
+                     ("envelope.csv", "x,still_depth,wave_height,mean_level,min_depth,window_start")]
+    if exe == seawall:
+        coastal_files += [("scour.csv", "t,max_depth,x_of_max,extent"), ("overtopping.csv", "t,volume")]
+    for file, header in coastal_files:
+        path = out / file
+        first = path.read_text().splitlines()[0] if path.exists() else ""
+        report(first == header, f"{name} {file} header", first)
+    # At rest (t = 0) the run-up is the still shoreline, 16 m (the seawall's face, 15.5 m), at
+    # still water; a 0.3 s run ends before any wave reaches the shoreline, so the coastal line
+    # has no breaking point and no run-up events.
+    runup = [r.split(",") for r in (out / "runup.csv").read_text().splitlines()[1:]] if (out / "runup.csv").exists() else []
+    shore = 15.5 if exe == seawall else 16.0
+    report(len(runup) == 4 and abs(float(runup[0][1]) - shore) < 1e-6 and abs(float(runup[0][2])) < 1e-9,
+           f"{name} runup.csv: 4 rows, at t = 0 x = {runup[0][1] if runup else '?'} m (the still shoreline {shore} m)", str(runup[:1]))
+    coastal = re.search(r"^coastal: window_start=\S+ breaking_x=nan .* runup_events=0 reflection=nan" + (r" scour_max_depth=\S+ scour_x=\S+ "
+                        r"scour_extent=\S+ overtopping_volume=0$" if exe == seawall else "$"), run.stderr, re.M)
+    report(coastal is not None, f"{name} coastal: line", run.stderr.strip()[-300:])
     gauge_rows = (out / "gauges.csv").read_text().splitlines()[1:] if (out / "gauges.csv").exists() else []
     report(len(gauge_rows) == 2 * 4, f"{name} gauges.csv rows (2 gauges x 4 times)", str(len(gauge_rows)))
     vtus = sorted(out.glob("particles_*.vtu"))
@@ -96,7 +120,7 @@ run_paper = subprocess.run([open_beach, *short, "--paper-piston", "--wave-amplit
                            capture_output=True, text=True, timeout=300)
 moving, at_rest, paper_swing = gauge_swing(waves), gauge_swing(still), gauge_swing(paper, 0.8, 1.5)
 report(run.returncode == 0 and rest.returncode == 0 and moving > 2 * at_rest and moving > 0.002
-       and "wave-height = 0.10000000000000001" in (waves / "run.toml").read_text() and 'absorption = "off"' in (waves / "run.toml").read_text(),
+       and "wave-height = 0.10000000000000001" in (waves / "run.toml").read_text() and 'absorption = "on"' in (waves / "run.toml").read_text(),
        f"open_beach --wave-height 0.1: swing at 1.5 m over t = 2-4 s {moving:.4f} m, with the piston at rest {at_rest:.4f} m",
        (run.stderr + rest.stderr).strip()[-200:])
 report(run_paper.returncode == 0 and paper_swing > 2 * gauge_swing(still, 0.8, 1.5) and "paper-piston = true" in (paper / "run.toml").read_text(),
@@ -141,6 +165,22 @@ for k, (control, needle) in enumerate(((work / "no_such_run", "cannot be read"),
                          capture_output=True, text=True, timeout=60)
     report(run.returncode == 2 and "--control" in run.stderr and needle in run.stderr and not out.exists(),
            f"open_beach --control {control.name} --t-end 0.5", f"exit {run.returncode}: {run.stderr.strip()}")
+
+# --animate: animation.mp4 from the snapshots where Debian's ffmpeg is installed, else a warning
+# and the snapshots alone (exit 0); the snapshots follow --vertical-exaggeration.
+movie = work / "animated"
+run = subprocess.run([open_beach, "--quick", "--t-end", "0.3", "--vtu-every", "0.1", "--vertical-exaggeration", "5", "--animate",
+                      "--threads", "1", "--out", str(movie)], capture_output=True, text=True, timeout=300)
+frames = sorted(movie.glob("snapshot_*.png"))
+if shutil.which("ffmpeg"):
+    mp4 = movie / "animation.mp4"
+    made = mp4.exists() and mp4.read_bytes()[4:8] == b"ftyp"
+    report(run.returncode == 0 and len(frames) == 4 and made, "open_beach --animate: animation.mp4 from 4 snapshots", run.stderr.strip()[-300:])
+else:
+    report(run.returncode == 0 and len(frames) == 4 and "ffmpeg" in run.stderr, "open_beach --animate without ffmpeg: a warning, 4 snapshots",
+           run.stderr.strip()[-300:])
+report("vertical-exaggeration = 5" in (movie / "run.toml").read_text() if (movie / "run.toml").exists() else False,
+       "open_beach --vertical-exaggeration 5 in run.toml")
 
 fig = work / "profiles.png"
 run = subprocess.run(["/usr/bin/python3", plot, "profiles", str(fig), "0.6", f"{work / 'open_beach'}=open",

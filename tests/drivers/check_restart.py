@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A beach run killed with SIGINT or SIGTERM writes a final checkpoint and exits with 130 / 143;
 restarted from it (--restart) it ends with the same files, byte for byte, as an uninterrupted
-run: gauges.csv, profile.csv, metrics.csv, the last VTU snapshot (and for dam_break, front.csv). So does an
+run: gauges.csv, profile.csv, metrics.csv, the coastal outputs (runup.csv, surface.csv, features.csv,
+envelope.csv; the seawall's scour.csv and overtopping.csv), the last VTU snapshot (and for dam_break, front.csv). So does an
 open-tank dam_break resumed from a checkpoint that lacks the particles its outflow removed. A mismatched checkpoint
 is refused with exit code 2 and a message naming --restart.
 
@@ -54,9 +55,11 @@ def same_outputs(label, whole, resumed, files):
                f"{label}: {name} identical to the uninterrupted run")
 
 
-for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
-    stop_and_restart("open_beach", open_beach, common, ("gauges.csv", "profile.csv", "metrics.csv"), "0.1", sig, code,
-                     "metrics.csv")
+# SIGINT on the open beach, SIGTERM on the seawall.
+stop_and_restart("open_beach", open_beach, common, ("gauges.csv", "profile.csv", "metrics.csv", "runup.csv", "surface.csv",
+                                                    "features.csv", "envelope.csv"), "0.1", signal.SIGINT, 130, "metrics.csv")
+stop_and_restart("seawall", seawall, common, ("gauges.csv", "profile.csv", "metrics.csv", "runup.csv", "surface.csv", "features.csv",
+                                              "scour.csv", "overtopping.csv", "envelope.csv"), "0.1", signal.SIGTERM, 143, "metrics.csv")
 stop_and_restart("dam_break", dam_break, ["--dx", "0.1", "--t-end", "0.6", "--output-every", "0.02", "--vtu-every", "0.2",
                                           "--threads", "1"], ("front.csv",), "0.1", signal.SIGINT, 130, "front.csv")
 

@@ -118,6 +118,39 @@ TEST_CASE("beach flume: the still water stands at the specified still-water line
     }
 }
 
+// The coastal measures on the flume as built: the run-up is the still shoreline (on the open
+// beach) or stands at the wall at the still-water level, every station of a row reads zero, the
+// water columns hold the still depth, and nothing has overtopped.
+TEST_CASE("beach flume at rest: run-up at the still shoreline or on the wall at still water, stations read zero", "[scenes][beach][coastal]") {
+    for (const double dx : {0.04, 0.075, 0.037}) {
+        for (const bool seawall : {false, true}) {
+            Flume::Options o;
+            o.sph.dx = dx;
+            o.max_velocity = 2.5;
+            shoal::BeachGeometry g;
+            if (seawall) g.seawall = 15.5;
+            shoal::BeachFlume<Flume> flume(g, {}, [](double) { return shoal::Vec<double, 2>::Zero().eval(); }, o);
+            const auto up = flume.run_up();
+            const double expected_x = seawall ? g.seawall : g.shoreline();
+            const shoal::StationRow row{.first = 2 * dx, .spacing = 2 * dx, .count = static_cast<std::size_t>((15.0 - 2 * dx) / (2 * dx))};
+            double station = 0;
+            for (const double eta : flume.surface_elevations(row)) station = std::max(station, std::abs(eta));
+            const auto water = flume.water_columns();
+            const double column_depth = std::abs(water.y[static_cast<std::size_t>(3.0 / dx)] - (g.depth - g.bed(water.x(static_cast<std::size_t>(3.0 / dx)))));
+            shoal::OvertoppingMeter meter(flume.wall_landward_x());
+            const double overtopped = seawall ? meter.update(flume.state().particles, [&](std::size_t i) { return flume.particle_area(i); }) : 0.0;
+            std::printf("beach flume at rest, dx = %g m, %s: run-up at x = %.6f m (expected %.6f), z = %.1e m%s; stations read up to %.1e m; "
+                        "water column at 3 m off the still depth by %.1e m\n",
+                        dx, seawall ? "seawall" : "open beach", up.x, expected_x, up.z, up.at_wall ? " (on the wall)" : "", station, column_depth);
+            CHECK(up.x == Approx(expected_x).margin(1e-9));
+            CHECK(std::abs(up.z) < 1e-12);
+            CHECK(station < 1e-12);
+            CHECK(column_depth < 1e-12);
+            CHECK(overtopped == 0);
+        }
+    }
+}
+
 TEST_CASE("beach flume: the target-wave piston starts from rest, follows theory without absorption, reads its face", "[scenes][beach]") {
     Flume::Options o;
     o.sph.dx = 0.075;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shoal/core/errors.hpp"
@@ -67,5 +68,37 @@ private:
     }
     std::ofstream out_;
 };
+
+/// \brief The rows of a numeric CSV file written by CsvWriter (its header first, which must be
+/// `header`): each row's values as numbers. Throws io_error where the file cannot be read, its
+/// header differs or a row holds other than `header`'s count of numbers.
+inline std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& path, const std::string& header) {
+    std::ifstream in(path);
+    if (!in) throw io_error("shoal: cannot read '" + path.string() + "'");
+    std::string line;
+    std::getline(in, line);
+    if (line != header) throw io_error("shoal: '" + path.string() + "' has the header '" + line + "', expected '" + header + "'");
+    std::size_t columns = 1;
+    for (char c : header) columns += c == ',';
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+        std::vector<double> row;
+        const char* at = line.c_str();
+        for (;;) {
+            char* end = nullptr;
+            const double v = std::strtod(at, &end);
+            if (end == at) break;
+            row.push_back(v);
+            at = end;
+            if (*at != ',') break;
+            ++at;
+        }
+        if (row.size() != columns || *at != '\0')
+            throw io_error("shoal: '" + path.string() + "' row " + std::to_string(rows.size() + 1) + " is not " + std::to_string(columns) +
+                           " numbers: '" + line + "'");
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
 
 }  // namespace shoal

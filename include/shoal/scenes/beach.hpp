@@ -18,9 +18,12 @@
 /// Layout on one lattice (centres at (k + 1/2) dx, each column over the beach lifted by
 /// bed(x) mod dx): sand (phase 1) where rigid_bed(x) <= y < bed(x), the rigid slope under a sand
 /// layer of `sand_thickness` as `layers` layers of wall particles, fixed wall particles in
-/// `layers` layers below y = 0 and behind x = length, the piston in `layers` layers behind x = 0
-/// (its own list, for a MovingBoundary), and with a seawall, `layers` columns of wall particles
-/// from x = seawall up to the wall top (sand continues under and behind it; no water behind it).
+/// `layers` layers below y = 0 and behind x = length, the piston in `layers` columns behind x = 0
+/// above the bottom (its own list, for a MovingBoundary), the bottom continued `paddle_travel`
+/// behind x = 0 so that the piston slides over a fixed bottom and no gap opens at its foot when
+/// it moves back (as in the wave flume, scenes/wave_flume.hpp), and with a seawall, `layers`
+/// columns of wall particles from x = seawall up to the wall top (sand continues under and behind
+/// it; no water behind it).
 /// The water (phase 0) fills each column from the bed line to the still-water line exactly: the
 /// column's water depth d = depth - bed(x) holds n = round(d / dx) particles at the vertical
 /// spacing dy = d / n, each of mass m dy / dx (m the water's lattice mass), so that the still
@@ -49,6 +52,7 @@ struct BeachGeometry {
     double freeboard = 0.4;  ///< wall height above still water, m
     double seawall = -1.0;   ///< x of the seawall's seaward face, m (< 0: open beach)
     double sand_thickness = 0.24;  ///< sand layer over a rigid slope, m, measured vertically (0: sand fills the wedge)
+    double paddle_travel = 0.5;    ///< how far the fixed bottom reaches behind the piston's rest face, m (its backward travel)
 
     /// \brief Height of the sand surface above the flat bottom at x.
     [[nodiscard]] double bed(double x) const { return x <= toe ? 0.0 : slope * (x - toe); }
@@ -67,6 +71,7 @@ struct BeachGeometry {
         require_in_range("toe", toe, 0.0, length);
         require_positive("freeboard", freeboard);
         require_non_negative("sand thickness", sand_thickness);
+        require_non_negative("paddle travel", paddle_travel);
         if (bed(length) > depth + freeboard)
             throw_invalid("slope", slope,
                           "such that the beach stays below the wall top at the far wall: bed(" + detail::to_text(length) +
@@ -102,12 +107,13 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
     if (layers < 1) throw_invalid("wall layers", layers, "integer >= 1");
     if (dx > g.depth / 4) throw_invalid("dx", dx, "<= depth / 4 = " + detail::to_text(g.depth / 4) + " m");
     const double top = g.depth + g.freeboard, skin = layers * dx;
+    const double behind = skin + std::ceil(g.paddle_travel / dx) * dx;  // the bottom's reach behind x = 0
     std::vector<V> water, sand, walls, piston;
     std::vector<double> water_spacing;  // each water particle's vertical spacing dy
-    const auto nx = static_cast<long>(std::ceil((g.length + 2 * skin) / dx));
+    const auto nx = static_cast<long>(std::ceil((g.length + skin + behind) / dx));
     const auto ny = static_cast<long>(std::ceil((top + skin) / dx));
     for (long i = 0; i < nx; ++i) {
-        const double x = -skin + (static_cast<double>(i) + 0.5) * dx;
+        const double x = -behind + (static_cast<double>(i) + 0.5) * dx;
         // Over the beach each column is lifted by shift = bed(x) mod dx, so the sand's top
         // particle sits dx/2 below the bed line in every column: the slope starts smooth instead
         // of as dx-high steps (which a yield-stress fluid would spend its first seconds levelling).
@@ -117,7 +123,10 @@ BeachScene build_beach(P& particles, const BeachGeometry& g, double dx, double r
             if (y >= top || y <= -skin) continue;
             const V point(static_cast<S>(x), static_cast<S>(y));
             if (x < 0) {
-                piston.push_back(point);  // behind the piston face, the full height (it sweeps over the bottom)
+                if (y < 0)
+                    walls.push_back(point);  // the bottom, continued under the piston's travel
+                else if (x >= -skin)
+                    piston.push_back(point);
             } else if (x >= g.length) {
                 walls.push_back(point);
             } else if (y < 0) {

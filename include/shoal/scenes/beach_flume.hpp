@@ -23,6 +23,7 @@
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/beach.hpp"
+#include "shoal/scenes/coastal_measures.hpp"
 #include "shoal/scenes/lattice.hpp"
 #include "shoal/scenes/sand_profile.hpp"
 #include "shoal/scenes/wave_gauge.hpp"
@@ -89,6 +90,16 @@ inline double beach_still_pressure(const BeachGeometry& g, const BeachMaterials&
     return water + m.sand_density * gravity * std::max(0.0, bed - y);
 }
 
+/// \brief The fixed bottom reaches `paddle_travel` behind the piston's rest face: throws where
+/// the piston making `paddle`'s wave would move back beyond it (half its stroke, plus the
+/// second-order term's amplitude).
+inline void check_paddle_travel(const BeachGeometry& geometry, const waves::PistonWaveMaker& paddle) {
+    const double back = 0.5 * paddle.stroke() + std::abs(paddle.second_order_amplitude());
+    if (back > geometry.paddle_travel)
+        throw_invalid("paddle_travel", geometry.paddle_travel,
+                      ">= the piston's backward travel, " + detail::to_text(back) + " m for this wave (half its stroke)");
+}
+
 /// \brief A flume, its particles and a solver over them. `Solver` is any shoal solver whose
 /// rheology is `WaterSand`; `options` carries the caller's numerical choices (dx, h/dx, solver
 /// settings); the rheology and reference density are set here from `materials`.
@@ -142,6 +153,7 @@ public:
         : BeachFlume(geometry, materials, [this](double t) { return vec_type(static_cast<scalar>(paddle_velocity(t)), scalar(0)); },
                      std::move(options)) {
         paddle.validate();
+        check_paddle_travel(geometry, paddle);
         paddle_ = paddle;
         absorbing_ = absorption;
         absorption_gain_ = waves::absorption_gain(paddle.wave);
@@ -186,6 +198,51 @@ public:
         return shoal::surface_elevation(
             p, x, 2 * dx(), [this, &p](std::size_t i) { return p[field::phase][i] == 0 ? particle_area(i) : 0.0; },
             std::max(0.0, geometry_.depth - geometry_.bed(x)));
+    }
+    /// \brief The elevation at every station of `row` (surface_elevation's gauge at each, in one
+    /// pass over the particles).
+    [[nodiscard]] std::vector<double> surface_elevations(const StationRow& row) const {
+        std::vector<double> eta = station_readings(state_.particles, row, 2 * dx(), area_of());
+        const std::vector<double> rest = station_readings(row, 2 * dx(), [this](auto&& visit) {
+            for (std::size_t k = 0; k < still_x_.size(); ++k) visit(still_x_[k], still_area_[k]);
+        });
+        for (std::size_t k = 0; k < eta.size(); ++k) eta[k] -= rest[k];
+        return eta;
+    }
+    /// \brief The water's mean depth per profile column (its area per column width, on the bed
+    /// profile's columns).
+    [[nodiscard]] SandProfile water_columns() const {
+        return sand_profile(state_.particles, 0.0, geometry_.length, dx(), area_of(), [](double) { return 0.0; }, 0);
+    }
+    /// \brief The seawall's landward face (the wall is `layers` particles thick); NaN without one.
+    [[nodiscard]] double wall_landward_x() const {
+        return geometry_.has_seawall() ? geometry_.seawall + wall_layers_for<typename Solver::kernel_type>(
+                                                                 static_cast<double>(options_.sph.h_over_dx)) * dx()
+                                       : NAN;
+    }
+    /// \brief The run-up now (coastal_measures.hpp's run_up): walked from the toe through columns
+    /// with at least dx/4 of water; with a seawall, the top of the water within dx of its face
+    /// (the highest water particle's centre plus half its spacing) when the water reaches it.
+    [[nodiscard]] RunUp run_up() const {
+        const auto& p = state_.particles;
+        double wall_top = NAN;
+        if (geometry_.has_seawall())
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                const auto x = p[field::position][i];
+                if (p[field::kind][i] != ParticleKind::fluid || p[field::phase][i] != 0) continue;
+                if (static_cast<double>(x[0]) < geometry_.seawall - dx() || static_cast<double>(x[0]) > geometry_.seawall) continue;
+                const double top = static_cast<double>(x[1]) + 0.5 * particle_area(i) / dx();
+                wall_top = std::isnan(wall_top) ? top : std::max(wall_top, top);
+            }
+        return shoal::run_up(profile(), water_columns(), geometry_.depth, geometry_.toe, 0.25 * dx(),
+                             geometry_.has_seawall() ? geometry_.seawall : NAN, wall_top);
+    }
+
+    /// \brief A fluid particle's area, m / rho0 of its phase, m^2 (the water's vertical spacing
+    /// varies by column).
+    [[nodiscard]] double particle_area(std::size_t i) const {
+        const auto& p = state_.particles;
+        return static_cast<double>(p[field::mass][i]) / (p[field::phase][i] == 0 ? materials_.water_density : materials_.sand_density);
     }
     /// \brief The piston face's displacement from rest, m.
     [[nodiscard]] double paddle_displacement() const { return paddle_mean_x() - paddle_rest_x_; }
@@ -237,11 +294,6 @@ private:
     [[nodiscard]] double paddle_mean_x() const { return mean_x(state_.particles, std::span<const std::size_t>(scene_.piston)); }
     // A gauge's fluid area at rest, from the starting positions.
     [[nodiscard]] double still_reading(double x) const { return rest_reading(still_x_, still_area_, x, 2 * dx()); }
-    // A fluid particle's area, m / rho0 of its phase (the water's vertical spacing varies by column).
-    [[nodiscard]] double particle_area(std::size_t i) const {
-        const auto& p = state_.particles;
-        return static_cast<double>(p[field::mass][i]) / (p[field::phase][i] == 0 ? materials_.water_density : materials_.sand_density);
-    }
     [[nodiscard]] auto area_of() const {
         return [this](std::size_t i) { return particle_area(i); };
     }
@@ -258,13 +310,13 @@ private:
         o.sph.rho0 = static_cast<decltype(o.sph.rho0)>(m.water_density);
         return o;
     }
-    // Closed around the flume (a particle outside it is a numerical failure), with the piston's
-    // full stroke behind it and room for splash above the walls.
+    // Closed around the flume and the bottom behind the piston (a particle outside it is a
+    // numerical failure), with room for splash above the walls.
     [[nodiscard]] Domain<2, typename Solver::kernel_type::scalar_type> flume_domain() const {
         using S = typename Solver::kernel_type::scalar_type;
         const double skin = (wall_layers_for<typename Solver::kernel_type>(static_cast<double>(options_.sph.h_over_dx)) + 1) * dx();
         const double top = geometry_.depth + geometry_.freeboard;
-        return Domain<2, S>{.lo = {static_cast<S>(-skin), static_cast<S>(-skin)},
+        return Domain<2, S>{.lo = {static_cast<S>(-skin - geometry_.paddle_travel - dx()), static_cast<S>(-skin)},
                             .hi = {static_cast<S>(geometry_.length + skin), static_cast<S>(3 * top)},
                             .boundary = {Boundary::closed, Boundary::closed}};
     }

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "shoal/core/errors.hpp"
@@ -47,14 +48,22 @@ struct SandProfile {
 };
 
 /// \brief The bed of the particles of phase `sand_phase` on [x_begin, x_end) in columns of width
-/// `column_width`, each particle of area `particle_area` (see the file comment), standing on a
-/// rigid base of height `base(x)` (x the column centre; a sand layer over a rigid slope).
-template <class P, class Base>
-SandProfile sand_profile(const P& particles, double x_begin, double x_end, double column_width, double particle_area,
+/// `column_width`, each particle of area `particle_area` (one area for all, or a callable giving
+/// particle i's; see the file comment), standing on a rigid base of height `base(x)` (x the
+/// column centre; a sand layer over a rigid slope). With the water's phase and areas it gives the
+/// water's mean depth per column the same way.
+template <class P, class Area, class Base>
+SandProfile sand_profile(const P& particles, double x_begin, double x_end, double column_width, const Area& particle_area,
                          Base&& base, int sand_phase = 1) {
     static_assert(P::dim == 2, "shoal: a bed profile is 2D");
     require_positive("column_width", column_width);
-    require_positive("particle_area", particle_area);
+    const auto area_of = [&](std::size_t i) {
+        if constexpr (std::is_invocable_v<const Area&, std::size_t>)
+            return static_cast<double>(particle_area(i));
+        else
+            return static_cast<double>(particle_area);
+    };
+    if constexpr (!std::is_invocable_v<const Area&, std::size_t>) require_positive("particle_area", static_cast<double>(particle_area));
     if (!(x_end > x_begin)) throw_invalid("x_end", x_end, "> x_begin = " + detail::to_text(x_begin));
     SandProfile profile;
     profile.x_begin = x_begin;
@@ -63,9 +72,9 @@ SandProfile sand_profile(const P& particles, double x_begin, double x_end, doubl
     const auto x = particles[field::position];
     const auto kind = particles[field::kind];
     const auto phase = particles[field::phase];
-    const double per_particle = particle_area / column_width;
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (kind[i] != ParticleKind::fluid || phase[i] != sand_phase) continue;
+        const double per_particle = area_of(i) / column_width;
         const double s = (static_cast<double>(x[i][0]) - x_begin) / column_width - 0.5;  // in column centres
         const double last = static_cast<double>(profile.size() - 1);
         if (s < -0.5 || s >= last + 0.5) continue;  // outside the profiled range
