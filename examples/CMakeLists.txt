@@ -11,8 +11,9 @@ target_compile_definitions(wave_flume PRIVATE SHOAL_WAVE_PLOT_SCRIPT="${CMAKE_CU
 target_compile_definitions(dam_break PRIVATE
   SHOAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_dam_break.py"
   SHOAL_VALIDATION_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/validation")
-# The two beach drivers share one compiled body (the solvers are instantiated once).
-add_library(shoal_beach_driver STATIC beach_driver.cpp)
+# The two beach drivers share one compiled body (the solvers are instantiated once, the WCSPH
+# and the ISPH ones in two translation units that build side by side).
+add_library(shoal_beach_driver STATIC beach_driver.cpp beach_wcsph.cpp beach_isph.cpp)
 target_link_libraries(shoal_beach_driver PUBLIC shoal::shoal shoal_driver_cli PRIVATE shoal_warnings)
 target_compile_definitions(shoal_beach_driver PUBLIC SHOAL_BEACH_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_beach.py")
 foreach(driver open_beach seawall)

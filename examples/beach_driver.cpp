@@ -1,29 +1,8 @@
-// The beach drivers' main, compiled once into the library both drivers link (examples/CMakeLists.txt).
+// The beach drivers' main, compiled once into the library both drivers link (examples/CMakeLists.txt);
+// the solvers are compiled in beach_wcsph.cpp and beach_isph.cpp, side by side.
 #include "beach_driver.hpp"
 
-#include <shoal/operators/implicit_viscosity.hpp>
-
 namespace beach {
-
-// The beach's compositions: water over the beach's sand (the paper's Cross law or the yield
-// law, shoal::BeachSand), with the explicit or the implicit viscous step (--viscous-step).
-template <class Viscous>
-struct WcsphBeach : shoal::wcsph::Standard {
-    using rheology = shoal::WaterSand;
-    using viscous = Viscous;
-};
-template <class Viscous>
-struct IsphBeach : shoal::isph::Consistent {
-    using rheology = shoal::WaterSand;
-    using viscous = Viscous;
-};
-
-template <class Viscous>
-int simulate_with(const char* program, const Options& opt, const std::optional<ControlProfiles>& control) {
-    if (opt.solver == "wcsph") return simulate<shoal::WCSPH<2, double, WcsphBeach<Viscous>>>(program, opt, control);
-    std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
-    return simulate<shoal::ThreeStepISPH<2, double, IsphBeach<Viscous>>>(program, opt, control);
-}
 
 int main(int argc, char** argv, const char* program, const char* about, Options opt) {
     return examples::driver_main(program, [&] {
@@ -32,8 +11,9 @@ int main(int argc, char** argv, const char* program, const char* about, Options 
         const auto control = load_control(opt);
         examples::prepare_output_folder(opt.out);
         if (opt.threads > 0) shoal::set_threads(opt.threads);
-        if (implicit_viscous_step(opt)) return simulate_with<shoal::ImplicitMorrisViscosity>(program, opt, control);
-        return simulate_with<shoal::MorrisViscosity>(program, opt, control);
+        if (opt.solver == "wcsph") return simulate_wcsph(program, opt, control);
+        std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
+        return simulate_isph(program, opt, control);
     });
 }
 

@@ -23,7 +23,8 @@
 #include <shoal/kernels/quintic_spline.hpp>
 #include <shoal/run.hpp>
 #include <shoal/scenes/beach_flume.hpp>
-#include <shoal/scenes/coastal_measures.hpp>
+#include <shoal/scenes/beach_measures.hpp>
+#include <shoal/scenes/wave_envelope.hpp>
 
 #include "driver_cli.hpp"
 #include "run_control_options.hpp"
@@ -31,7 +32,7 @@
 namespace beach {
 
 struct Options : examples::RunControl {
-    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", sand_law = "yield", viscous_step = "auto";
+    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", sand_law = "yield", viscous_step = "auto", kernel = "auto";
     std::string control;  // a still run's output folder (--control): metrics.csv gains wave_driven_rms_change
     shoal::BeachGeometry geometry{};
     shoal::BeachMaterials materials{};
@@ -208,7 +209,7 @@ void configure(typename Solver::Options& o, const Options& opt) {
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
 }
 
-// The coastal outputs (include/shoal/scenes/coastal_measures.hpp). At every output: runup.csv,
+// The coastal outputs (include/shoal/scenes/wave_envelope.hpp, beach_measures.hpp). At every output: runup.csv,
 // surface.csv (the elevation at stations every 2 dx), features.csv (bars, berms and troughs of
 // the bed change, prominence >= dx/2), and with a seawall scour.csv (within a wavelength of its
 // face, lowering >= dx/4) and overtopping.csv. At the end, from surface.csv and runup.csv as
@@ -452,6 +453,10 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
               "less the still run's change at the same time")
         .choice("solver", opt.solver, "wcsph (the validated two-phase path) or isph (the validated composition, experimental here)",
                 {"wcsph", "isph"})
+        .choice("kernel", opt.kernel,
+                "auto (the solver's own: WCSPH the cubic spline, ISPH the quintic), cubic (the paper's), or quintic (carries "
+                "waves with less damping: docs/wave_flume.md)",
+                {"auto", "cubic", "quintic"})
         .choice("sand-law", opt.sand_law,
                 "yield: the frictional yield law c + p' tan(phi) over mu_B, pore water hydrostatic to --depth (docs/sand.md); "
                 "paper: the paper's Cross law (eq. 12; no yield surface, so the bed creeps)",
@@ -535,7 +540,9 @@ inline bool implicit_viscous_step(const Options& opt) {
 }
 
 // The driver: parse, then run the chosen solver. Defined once, in beach_driver.cpp, for both
-// drivers (the solvers' instantiations are compiled once).
+// drivers; the solvers' instantiations are compiled once, in beach_wcsph.cpp and beach_isph.cpp.
 int main(int argc, char** argv, const char* program, const char* about, Options opt);
+int simulate_wcsph(const char* program, const Options& opt, const std::optional<ControlProfiles>& control);
+int simulate_isph(const char* program, const Options& opt, const std::optional<ControlProfiles>& control);
 
 }  // namespace beach

@@ -54,7 +54,7 @@ def snapshots(run):
         kind, phase = mesh.point_data["kind"].ravel(), mesh.point_data["phase"].ravel()
         colour = np.where(kind != 0, "0.55", np.where(phase == 0, "#3b7dd8", "#c8a046"))
         span_x, span_y = np.ptp(x) or 1.0, (np.ptp(y) or 1.0) * exaggeration
-        fig, ax = plt.subplots(figsize=(12, min(9.0, max(2.6, 12 * span_y / span_x + 1.2))))
+        fig, ax = plt.subplots(figsize=(12, min(9.0, max(2.4, 12 * span_y / span_x + 1.6))))
         # Squares about a particle spacing wide (points: 72 per inch over about 11 inches of axes).
         side = 0.9 * dx * 72 * 11 / span_x
         ax.scatter(x, y, c=colour, s=max(0.5, side * side), marker="s", linewidths=0)
@@ -63,8 +63,7 @@ def snapshots(run):
         piston = (kind != 0) & (y > 0) & (x < 1.0)
         if np.any(piston):
             face = np.max(x[piston])
-            ax.annotate("piston", (face, depth + 0.3 * (np.max(y) - depth)), xytext=(8, 0), textcoords="offset points",
-                        fontsize=8, va="center")
+            ax.annotate("piston", (face, np.max(y[piston])), xytext=(3, 3), textcoords="offset points", fontsize=8, va="bottom")
         for n, g in enumerate(gauges):
             ax.axvline(g, color="#7a1b1b", lw=0.6, ls=":")
             ax.annotate(f"G{n + 1}", (g, np.max(y)), xytext=(2, -2), textcoords="offset points", fontsize=7, va="top",
@@ -77,8 +76,8 @@ def snapshots(run):
                Line2D([], [], color="#1b3f7a", lw=0.8, ls="--", label="still water")]
         if gauges:
             key.append(Line2D([], [], color="#7a1b1b", lw=0.6, ls=":", label="gauges"))
-        ax.legend(handles=key, loc="upper left", fontsize=7, ncol=len(key), frameon=False, bbox_to_anchor=(0, 1.0))
-        fig.tight_layout()
+        fig.legend(handles=key, loc="lower center", fontsize=7, ncol=len(key), frameon=False)
+        fig.tight_layout(rect=(0, 0.07, 1, 1))
         frame = run / f"snapshot_{k}.png"
         fig.savefig(frame, dpi=130)
         plt.close(fig)

@@ -11,9 +11,10 @@
 #include <vector>
 
 #include "shoal/core/particles.hpp"
-#include "shoal/scenes/coastal_measures.hpp"
+#include "shoal/scenes/beach_measures.hpp"
 #include "shoal/scenes/lattice.hpp"
 #include "shoal/scenes/sand_profile.hpp"
+#include "shoal/scenes/wave_envelope.hpp"
 #include "shoal/scenes/wave_gauge.hpp"
 
 // One namespace per test file: the test executable is a unity build (tests/CMakeLists.txt).

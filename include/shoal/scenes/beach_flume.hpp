@@ -23,9 +23,10 @@
 #include "shoal/rheology/newtonian.hpp"
 #include "shoal/rheology/phases.hpp"
 #include "shoal/scenes/beach.hpp"
-#include "shoal/scenes/coastal_measures.hpp"
+#include "shoal/scenes/beach_measures.hpp"
 #include "shoal/scenes/lattice.hpp"
 #include "shoal/scenes/sand_profile.hpp"
+#include "shoal/scenes/wave_envelope.hpp"
 #include "shoal/scenes/wave_gauge.hpp"
 
 namespace shoal {
@@ -220,7 +221,7 @@ public:
                                                                  static_cast<double>(options_.sph.h_over_dx)) * dx()
                                        : NAN;
     }
-    /// \brief The run-up now (coastal_measures.hpp's run_up): walked from the toe through columns
+    /// \brief The run-up now (beach_measures.hpp's run_up): walked from the toe through columns
     /// with at least dx/4 of water; with a seawall, the top of the water within dx of its face
     /// (the highest water particle's centre plus half its spacing) when the water reaches it.
     [[nodiscard]] RunUp run_up() const {
