@@ -1,11 +1,14 @@
 // The beach flume generator: particle counts against the paper's (6471 at dx = 0.04 m, within
-// 15 %), each phase where the geometry puts it, the piston behind x = 0, the seawall variant,
-// bad geometry refused by name; the flume ready to run (BeachFlume): every gauge reads zero at
-// rest, and the target-wave piston starts from rest and follows wave-maker theory.
+// 15 %), each phase where the geometry puts it, the piston behind x = 0 over a fixed bottom, the
+// seawall variant, bad geometry refused by name; the flume ready to run (BeachFlume): every
+// gauge reads zero at rest, the run-up is the still shoreline, and the target-wave piston starts
+// from rest and follows wave-maker theory.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "shoal/core/particles.hpp"
 #include "shoal/integrators/wcsph.hpp"
@@ -73,6 +76,40 @@ TEST_CASE("the seawall stands on the beach with no water behind it", "[scenes][b
     CHECK(water_behind == 0);
     CHECK(wall_above_bed >= 3 * 10);  // three columns, from the bed (0.57 m) to the top (1.0 m)
     CHECK(scene.sand > 0);
+}
+
+// The piston (its own list) stands above the bottom, `layers` columns behind x = 0, and the fixed
+// bottom runs on under it for paddle_travel: when it moves back no gap opens at its foot (a gap
+// there let water escape under the piston at dx = 0.04 m). Every column of the bottom band is
+// `layers` deep from x = -paddle_travel to the far wall.
+TEST_CASE("the piston slides over a fixed bottom that reaches paddle_travel behind it", "[scenes][beach]") {
+    P p;
+    shoal::BeachGeometry g;
+    const double dx = 0.04;
+    const int layers = 3;
+    const auto scene = shoal::build_beach(p, g, dx, 1000.0, 2000.0, layers);
+    const auto x = p[shoal::field::position];
+    double piston_lowest = 1e9, piston_back = 1e9;
+    for (const std::size_t i : scene.piston) {
+        piston_lowest = std::min(piston_lowest, static_cast<double>(x[i][1]));
+        piston_back = std::min(piston_back, static_cast<double>(x[i][0]));
+    }
+    CHECK(piston_lowest == Approx(0.5 * dx));
+    CHECK(piston_back == Approx(-(layers - 0.5) * dx));
+    std::vector<bool> is_piston(p.size(), false);
+    for (const std::size_t i : scene.piston) is_piston[i] = true;
+    // bottom particles (walls, not the piston, below y = 0) per column behind x = 0
+    std::vector<int> below(static_cast<std::size_t>(std::ceil(g.paddle_travel / dx)) + layers, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p[shoal::field::kind][i] != shoal::ParticleKind::wall || is_piston[i] || !(x[i][0] < 0) || !(x[i][1] < 0)) continue;
+        const auto column = static_cast<std::size_t>(std::floor(-static_cast<double>(x[i][0]) / dx));
+        if (column < below.size()) ++below[column];
+    }
+    int shallow = 0;
+    for (std::size_t c = 0; c < below.size(); ++c) shallow += below[c] != layers;
+    std::printf("beach piston: lowest particle at %.3f m, %zu columns of fixed bottom behind x = 0, %d not %d deep\n", piston_lowest,
+                below.size(), shallow, layers);
+    CHECK(shallow == 0);
 }
 
 TEST_CASE("bad flume geometry is refused by name", "[scenes][beach]") {
