@@ -231,16 +231,16 @@ public:
         const auto& g = flume.geometry();
         const double dx = flume.dx();
         reach_ = g.has_seawall() ? std::min(g.seawall, g.shoreline()) : g.shoreline();
-        const double end = g.has_seawall() ? g.seawall : g.length;
-        stations_ = {.first = 2 * dx, .spacing = 2 * dx, .count = static_cast<std::size_t>(std::floor((end - 4 * dx) / (2 * dx) + 1e-9))};
+        end_ = g.has_seawall() ? g.seawall : g.length;
+        stations_ = {.first = 2 * dx, .spacing = 2 * dx, .count = static_cast<std::size_t>(std::floor((end_ - 4 * dx) / (2 * dx) + 1e-9))};
         wave_ = {.height = opt.wave_height, .period = opt.wave_period, .depth = g.depth};
-        const auto& wave = wave_;
         ramp_ = opt.paper_piston ? 0.0 : opt.ramp_periods;
-        window_start_ = shoal::steady_window(wave, ramp_, still_depth(), reach_, dx, 0).start;
+        still_depth_ = [g](double x) { return std::max(0.0, g.depth - g.bed(x)); };
+        window_start_ = shoal::steady_window(wave_, ramp_, still_depth_, reach_, dx, 0).start;
         if (g.has_seawall()) {
             scour_csv_.emplace(shoal::CsvWriter::open(out / "scour.csv", "t,max_depth,x_of_max,extent", t_restart));
             overtopping_csv_.emplace(shoal::CsvWriter::open(out / "overtopping.csv", "t,volume", t_restart));
-            shoal::waves::LinearWave at_wall = wave;
+            shoal::waves::LinearWave at_wall = wave_;
             at_wall.depth = std::max(dx, g.depth - g.bed(g.seawall));
             scour_window_ = at_wall.length();
             if (t_restart) {
@@ -253,16 +253,15 @@ public:
     void record(double t, const shoal::SandProfile& profile) {
         const auto& g = flume_.geometry();
         const double dx = flume_.dx();
-        const auto up = flume_.run_up();
+        const auto up = flume_.run_up(profile);
         runup_csv_.row(t, up.x, up.z);
         const auto eta = flume_.surface_elevations(stations_);
         for (std::size_t k = 0; k < eta.size(); ++k) surface_csv_.row(t, stations_.x(k), eta[k]);
-        const double end = g.has_seawall() ? g.seawall : g.length;
-        for (const auto& f : shoal::profile_features(flume_.initial_profile(), profile, g.shoreline(), 0.5 * dx, g.toe, end))
+        for (const auto& f : shoal::profile_features(flume_.initial_profile(), profile, g.shoreline(), 0.5 * dx, g.toe, end_))
             features_csv_.row(t, shoal::feature_name(f.kind), f.x, f.height);
         if (!g.has_seawall()) return;
-        const auto scour = shoal::toe_scour(flume_.initial_profile(), profile, g.seawall, scour_window_, 0.25 * dx);
-        scour_csv_->row(t, scour.max_depth, scour.x_of_max, scour.extent);
+        scour_ = shoal::toe_scour(flume_.initial_profile(), profile, g.seawall, scour_window_, 0.25 * dx);
+        scour_csv_->row(t, scour_.max_depth, scour_.x_of_max, scour_.extent);
         overtopping_csv_->row(t, meter_.update(flume_.state().particles, [this](std::size_t i) { return flume_.particle_area(i); }));
     }
 
@@ -279,8 +278,8 @@ public:
             records[static_cast<std::size_t>(k)].eta.push_back(row[2]);
             t_last = std::max(t_last, row[0]);
         }
-        const auto rows = shoal::wave_envelope(records, still_depth(), opt_.wave_period, [&](double x) {
-            return shoal::steady_window(wave_, ramp_, still_depth(), x, dx, t_last + 1e-9);
+        const auto rows = shoal::wave_envelope(records, still_depth_, opt_.wave_period, [&](double x) {
+            return shoal::steady_window(wave_, ramp_, still_depth_, x, dx, t_last + 1e-9);
         });
         auto envelope = shoal::CsvWriter::open(out_ / "envelope.csv", "x,still_depth,wave_height,mean_level,min_depth,window_start", std::nullopt);
         for (const auto& r : rows) envelope.row(r.x, r.still_depth, r.wave_height, r.mean_level, r.min_depth, r.window_start);
@@ -299,7 +298,7 @@ public:
         const auto k1 = static_cast<std::size_t>(std::max(0.0, std::round((0.5 * g.toe - stations_.first) / stations_.spacing)));
         const auto k2 = k1 + static_cast<std::size_t>(std::max(1.0, std::round(0.25 * wave_.length() / stations_.spacing)));
         if (k2 < records.size() && records[k2].x < g.toe) {
-            const double back = shoal::travel_time(wave_, still_depth(), reach_, dx) - shoal::travel_time(wave_, still_depth(), records[k1].x, dx);
+            const double back = shoal::travel_time(wave_, still_depth_, reach_, dx) - shoal::travel_time(wave_, still_depth_, records[k1].x, dx);
             reflection = shoal::reflection_coefficient(wave_, records[k1], records[k2], {window_start_ + back, t_last + 1e-9});
         }
         const auto value = [](bool found, double v) { return found ? v : NAN; };
@@ -309,19 +308,14 @@ public:
                            " breaker_index=" + text(value(breaking.found, breaking.at.index)) + " setup=" + text(setup.level) +
                            " setup_x=" + text(setup.x) + " runup_r2=" + text(runup.r2) + " runup_max=" + text(runup.max) +
                            " runup_events=" + std::to_string(runup.events) + " reflection=" + text(reflection);
-        if (g.has_seawall()) {
-            const auto toe = shoal::toe_scour(flume_.initial_profile(), flume_.profile(), g.seawall, scour_window_, 0.25 * dx);
-            line += " scour_max_depth=" + text(toe.max_depth) + " scour_x=" + text(toe.x_of_max) + " scour_extent=" + text(toe.extent) +
+        if (g.has_seawall()) {  // the scour at the last output (the run's end)
+            line += " scour_max_depth=" + text(scour_.max_depth) + " scour_x=" + text(scour_.x_of_max) + " scour_extent=" + text(scour_.extent) +
                     " overtopping_volume=" + text(meter_.volume());
         }
         std::fprintf(stderr, "%s\n", line.c_str());
     }
 
 private:
-    [[nodiscard]] std::function<double(double)> still_depth() const {
-        const auto g = flume_.geometry();
-        return [g](double x) { return std::max(0.0, g.depth - g.bed(x)); };
-    }
     static std::string text(double v) {
         char buffer[32];
         std::snprintf(buffer, sizeof buffer, "%.6g", v);
@@ -336,7 +330,9 @@ private:
     shoal::OvertoppingMeter meter_;
     shoal::StationRow stations_;
     shoal::waves::LinearWave wave_;
-    double ramp_ = 0, reach_ = 0, window_start_ = 0, scour_window_ = 1;
+    std::function<double(double)> still_depth_;  // the still water's depth over the starting bed
+    shoal::ToeScour scour_;                      // at the last output
+    double ramp_ = 0, reach_ = 0, end_ = 0, window_start_ = 0, scour_window_ = 1;
 };
 
 template <class Solver>

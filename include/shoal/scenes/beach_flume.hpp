@@ -201,13 +201,16 @@ public:
             std::max(0.0, geometry_.depth - geometry_.bed(x)));
     }
     /// \brief The elevation at every station of `row` (surface_elevation's gauge at each, in one
-    /// pass over the particles).
+    /// pass over the particles). The row's rest readings are kept for the next call on it.
     [[nodiscard]] std::vector<double> surface_elevations(const StationRow& row) const {
+        if (!rest_row_ || rest_row_->first != row.first || rest_row_->spacing != row.spacing || rest_row_->count != row.count) {
+            rest_row_ = row;
+            rest_readings_ = station_readings(row, 2 * dx(), [this](auto&& visit) {
+                for (std::size_t k = 0; k < still_x_.size(); ++k) visit(still_x_[k], still_area_[k]);
+            });
+        }
         std::vector<double> eta = station_readings(state_.particles, row, 2 * dx(), area_of());
-        const std::vector<double> rest = station_readings(row, 2 * dx(), [this](auto&& visit) {
-            for (std::size_t k = 0; k < still_x_.size(); ++k) visit(still_x_[k], still_area_[k]);
-        });
-        for (std::size_t k = 0; k < eta.size(); ++k) eta[k] -= rest[k];
+        for (std::size_t k = 0; k < eta.size(); ++k) eta[k] -= rest_readings_[k];
         return eta;
     }
     /// \brief The water's mean depth per profile column (its area per column width, on the bed
@@ -221,10 +224,12 @@ public:
                                                                  static_cast<double>(options_.sph.h_over_dx)) * dx()
                                        : NAN;
     }
-    /// \brief The run-up now (beach_measures.hpp's run_up): walked from the toe through columns
-    /// with at least dx/4 of water; with a seawall, the top of the water within dx of its face
-    /// (the highest water particle's centre plus half its spacing) when the water reaches it.
-    [[nodiscard]] RunUp run_up() const {
+    /// \brief The run-up now (beach_measures.hpp's run_up) on the bed `bed` (this flume's
+    /// profile() now): walked from the toe through columns with at least dx/4 of water; with a
+    /// seawall, the top of the water within dx of its face (the highest water particle's centre
+    /// plus half its spacing) when the water reaches it.
+    [[nodiscard]] RunUp run_up() const { return run_up(profile()); }
+    [[nodiscard]] RunUp run_up(const SandProfile& bed) const {
         const auto& p = state_.particles;
         double wall_top = NAN;
         if (geometry_.has_seawall())
@@ -235,7 +240,7 @@ public:
                 const double top = static_cast<double>(x[1]) + 0.5 * particle_area(i) / dx();
                 wall_top = std::isnan(wall_top) ? top : std::max(wall_top, top);
             }
-        return shoal::run_up(profile(), water_columns(), geometry_.depth, geometry_.toe, 0.25 * dx(),
+        return shoal::run_up(bed, water_columns(), geometry_.depth, geometry_.toe, 0.25 * dx(),
                              geometry_.has_seawall() ? geometry_.seawall : NAN, wall_top);
     }
 
@@ -332,6 +337,8 @@ private:
     SandProfile initial_profile_;
     std::vector<double> still_x_;     ///< the fluid's starting x (the gauges' rest readings)
     std::vector<double> still_area_;  ///< and each one's area
+    mutable std::optional<StationRow> rest_row_;  ///< the station row whose rest readings are kept
+    mutable std::vector<double> rest_readings_;
     double paddle_rest_x_ = 0;
     std::optional<waves::PistonWaveMaker> paddle_;  ///< the target wave (the target-wave constructor)
     bool absorbing_ = false;
