@@ -170,7 +170,7 @@ struct WcsphImplicitSand : WcsphSand {
     using viscous = shoal::ImplicitMorrisViscosity;
 };
 
-TEST_CASE("WCSPH with the implicit viscous step: no viscous dt limit, a still block of 1e5 Pa s sand stays still, Verlet refused",
+TEST_CASE("WCSPH with the implicit viscous step: no viscous dt limit, a still block of 1e5 Pa s sand stays still, Verlet and the lagged pressure refused",
           "[composition][yield][implicit]") {
     using Solver = shoal::WCSPH<2, double, WcsphImplicitSand>;
     still_sand_block<Solver>();
@@ -184,6 +184,14 @@ TEST_CASE("WCSPH with the implicit viscous step: no viscous dt limit, a still bl
         FAIL("Verlet with the implicit viscous step was accepted");
     } catch (const shoal::invalid_argument& e) {
         CHECK(std::string(e.what()).find("'scheme'") != std::string::npos);
+    }
+    o.scheme = Solver::Scheme::symplectic;
+    o.viscous.lagged_pressure = true;  // ThreeStepISPH's incremental form; WCSPH has no projection
+    try {
+        o.validate();
+        FAIL("the lagged pressure was accepted by WCSPH");
+    } catch (const shoal::invalid_argument& e) {
+        CHECK(std::string(e.what()).find("'lagged_pressure'") != std::string::npos);
     }
 }
 

@@ -42,6 +42,7 @@ constexpr double g = 9.81, rho_w = 1000, rho_s = shoal::default_sand_density;
 struct TwoPhaseErrors {
     double pressure = 0;           // max |P - P_exact| / P_bottom, deeper than 0.1 H_w below the surface
     double interface_pressure = 0; // the same over the rows within 1.5 dx of the interface
+    double water_pressure = 0;     // the same over the water
     double sand_top_shift = 0;     // |mean y of the sand's top row - its start| / dx
     int crossed = 0;               // particles more than dx/2 on the wrong side of the interface
     double speed = 0;              // max |v| / sqrt(g H) at t_end
@@ -106,6 +107,7 @@ TwoPhaseErrors settle(typename Solver::Options o, double width, double sand, dou
         const double err = std::abs(p[shoal::field::pressure][i] - exact(x[i])) / p_bottom;
         e.pressure = std::max(e.pressure, err);
         if (std::abs(x[i][1] - sand) < 1.5 * dx) e.interface_pressure = std::max(e.interface_pressure, err);
+        if (phase[i] == 0) e.water_pressure = std::max(e.water_pressure, err);
     }
     e.sand_top_shift = std::abs(sand_top_row() - top0) / dx;
     return e;
@@ -148,15 +150,17 @@ TEST_CASE("Two-phase still tank, WCSPH: layered hydrostatic pressure, the interf
     check_still(e);
 }
 
-// ISPH (ConsistentISPH, quintic; docs/two_phase.md). Measured at 1 s: pressure error 0.36 % of
-// P_bottom, 0.17 % next to the interface, sand top row 0.013 dx, nothing across; the water just
-// above the sand still moves at up to 7.6e-3 sqrt(gH) (WCSPH 1.0e-3; not a criterion here).
-// Checked longer by hand: at 2 s 0.45 % / 0.18 %, at 3 s 0.79 % / 0.19 %, sand top 0.001 dx.
-TEST_CASE("Two-phase still tank, ISPH: layered hydrostatic pressure, the interface stays", "[validation][isph][two-phase]") {
+// ISPH (ConsistentISPH, quintic; docs/two_phase.md), the paper's Cross law: besides the
+// pressure and the interface, the water must be as still as WCSPH's (at most 1.5e-3 sqrt(gH) at
+// the end, WCSPH's 1.0e-3 with a margin). The projection's interphase forms (Hu & Adams's
+// inter-particle pressure and its adjoint divergence) are what hold the rows next to the sand.
+TEST_CASE("Two-phase still tank, ISPH: layered hydrostatic pressure, the interface stays, the water still", "[validation][isph][two-phase]") {
     using Solver = shoal::ThreeStepISPH<2, double, IsphWaterSand>;
     const auto e = settle<Solver>(water_over_sand<Solver>(0.01), 0.2, 0.2, 0.2, 1.0);
     print("ISPH two-phase tank (0.2 m Cross sand, 2000 kg/m^3, under 0.2 m water, dx 0.01, 1 s)", e);
+    std::printf("  limit: max speed < 1.5e-3 sqrt(gH)\n");
     check_still(e);
+    CHECK(e.speed < 1.5e-3);
 }
 
 // Stability at the extremes, on a smaller tank (0.1 m wide, 0.05 m of sand under 0.05 m of
@@ -240,12 +244,25 @@ TEST_CASE("Two-phase tank at the extremes: density ratio up to 1:3", "[validatio
 
 namespace {
 using WaterYield = shoal::Phases<shoal::Newtonian, shoal::FrictionalYield<>>;
-struct IsphWaterYield : IsphWaterSandImplicit {
-    using rheology = WaterYield;
-};
 struct WcsphWaterYield : WcsphWaterSand {
     using rheology = WaterYield;
 };
+// The yield law on ISPH: `isph::Waves` (the starting-density source, beta = 1/2) with the implicit
+// viscous step in its incremental form (lagged_pressure: the solve sees g - G P(t)), without
+// which the regularised sand (1e6 mu_B at rest) is held up by viscous drag against the walls and
+// the projection lifts it (the sand's top row 0.5 dx in 1 s).
+struct IsphWavesWaterYield : shoal::isph::Waves {
+    using rheology = WaterYield;
+    using viscous = shoal::ImplicitMorrisViscosity;
+};
+using IsphYield = shoal::ThreeStepISPH<2, double, IsphWavesWaterYield>;
+
+template <class Solver>
+typename Solver::Options incremental(typename Solver::Options o) {
+    o.viscous.lagged_pressure = true;
+    return o;
+}
+
 struct YieldCorner {
     double phi, cohesion, factor, sand_density;
 };
@@ -272,14 +289,14 @@ struct YieldRuns {
 // Each corner run once by both solvers (one process: the group's test cases share it).
 const YieldRuns& yield_runs() {
     static const YieldRuns runs = [] {
-        using Isph = shoal::ThreeStepISPH<2, double, IsphWaterYield>;
+        using Isph = IsphYield;
         using Wcsph = shoal::WCSPH<2, double, WcsphWaterYield>;
         YieldRuns r;
         for (const auto& c : yield_corners) {
             char what[200];
             std::snprintf(what, sizeof what, "ISPH small tank, yield law phi %g c %g Pa F %g sand %g kg/m^3", c.phi, c.cohesion,
                           c.factor, c.sand_density);
-            r.isph.push_back(settle<Isph>(water_over_yield_sand<Isph>(c), 0.1, 0.05, 0.05, 0, 500));
+            r.isph.push_back(settle<Isph>(incremental<Isph>(water_over_yield_sand<Isph>(c)), 0.1, 0.05, 0.05, 0, 500));
             print(what, r.isph.back());
             std::snprintf(what, sizeof what, "WCSPH small tank, yield law phi %g c %g Pa F %g sand %g kg/m^3", c.phi, c.cohesion,
                           c.factor, c.sand_density);
@@ -292,31 +309,62 @@ const YieldRuns& yield_runs() {
 }
 }  // namespace
 
+namespace {
+// The still tank above (0.2 m of sand, phi 32, c 0, 1e6 mu_B, under 0.2 m of water), 2 s.
+const TwoPhaseErrors& isph_yield_tank() {
+    static const TwoPhaseErrors e = [] {
+        auto o = incremental<IsphYield>(water_over_yield_sand<IsphYield>({32, 0, 1e6, rho_s}));
+        o.rheology.template get<1>().law.pore.level = 0.4;  // pore water to this tank's surface
+        const auto r = settle<IsphYield>(o, 0.2, 0.2, 0.2, 2.0);
+        print("ISPH (Waves, implicit incremental viscous step) two-phase tank, yield law phi 32 c 0 1e6 mu_B, 0.2 m under 0.2 m, dx 0.01, 2 s", r);
+        std::printf("  in the water: max pressure error %.3e P_bottom (tol 2e-2); limit: max speed < 1.5e-3 sqrt(gH)\n", r.water_pressure);
+        return r;
+    }();
+    return e;
+}
+}  // namespace
+
+// The pressure is checked in the water and next to the interface: a frictional solid at rest in
+// a box need not be hydrostatic (it can carry part of its weight on the walls by friction, as
+// in Janssen's silo), and the sand's deepest rows come out up to 2.3 % of P_bottom off.
+TEST_CASE("Two-phase still tank, ISPH with the yield law: hydrostatic water and interface, nothing across, the water still",
+          "[validation][isph][two-phase][yield][shared-run][run-isph-yield-tank]") {
+    const auto& e = isph_yield_tank();
+    CHECK(e.finite);
+    CHECK(e.water_pressure < 0.02);
+    CHECK(e.interface_pressure < 0.02);
+    CHECK(e.crossed == 0);
+    CHECK(e.speed < 1.5e-3);
+}
+
+// Not met: the sand's top row rises 0.13 dx in the first second and then stays.
+TEST_CASE("Two-phase still tank, ISPH with the yield law: the sand's top row within dx/10 (not met)",
+          "[validation][isph][two-phase][yield][!mayfail][shared-run][run-isph-yield-tank]") {
+    CHECK(isph_yield_tank().sand_top_shift < 0.1);
+}
+
 // Stability over the frictional yield law's parameter box, in the small tank (0.05 m of sand
-// under 0.05 m of water): ISPH with the implicit viscous step for 500 steps of the adaptive dt,
-// WCSPH for 2000 steps (its explicit viscous step at 1e6 mu_B takes dt = 3e-7 s). Every value
-// finite in both; with WCSPH nothing across the interface and the sand's top row within dx/10.
-// Particle masses are constant in both solvers: mass is conserved exactly.
+// under 0.05 m of water): ISPH (`isph::Waves` with the implicit incremental viscous step, as in
+// the still tank above) for 500 steps of the adaptive dt, WCSPH for 2000 steps (its explicit
+// viscous step at 1e6 mu_B takes dt = 3e-7 s). Every value finite and nothing across the
+// interface in both; with WCSPH the sand's top row within dx/10. Particle masses are constant in
+// both solvers: mass is conserved exactly.
 TEST_CASE("Two-phase tank at the extremes: the frictional yield law over phi 0-45, c 0-1e4 Pa, 1e3-1e6 mu_B, sand 1500-2700 kg/m^3",
           "[validation][two-phase][extremes][yield][shared-run][run-yield-extremes]") {
     const auto& r = yield_runs();
     for (std::size_t k = 0; k < r.isph.size(); ++k) {
         CHECK(r.isph[k].finite);
+        CHECK(r.isph[k].crossed == 0);
         CHECK(r.wcsph[k].finite);
         CHECK(r.wcsph[k].crossed == 0);
         CHECK(r.wcsph[k].sand_top_shift < 0.1);
     }
 }
 
-// Not met: with ISPH's implicit viscous step the interface moves within the 500 steps (measured:
-// the sand's top row 0.57 to 2.7 dx, 6 to 62 particles across, except at phi = c = 0, where the
-// law is its yielded 0.1 Pa s). The same step with the Cross law at 1e5 mu_B drifts too (above).
-TEST_CASE("Two-phase tank at the extremes: the frictional yield law on ISPH keeps the interface (not met)",
+// Not met: on ISPH the sand's top row moves 0.08 to 0.20 dx within the 500 steps.
+TEST_CASE("Two-phase tank at the extremes: the frictional yield law on ISPH keeps the sand's top row (not met)",
           "[validation][two-phase][extremes][yield][!mayfail][shared-run][run-yield-extremes]") {
-    for (const auto& e : yield_runs().isph) {
-        CHECK(e.crossed == 0);
-        CHECK(e.sand_top_shift < 0.1);
-    }
+    for (const auto& e : yield_runs().isph) CHECK(e.sand_top_shift < 0.1);
 }
 
 }  // namespace test_two_phase

@@ -331,15 +331,31 @@ private:
     // velocities (no-slip) alike, not from V*: the step's g dt is uniform in the fluid, but
     // against the walls' ghost velocities it is a shear of 2 g dt across the wall, and a viscous
     // phase would hold itself up by it instead of by pressure. The implicit step solves
-    // (I - dt L) V** = V* with the same wall velocities, so it still diffuses the step's g dt
-    // against the walls.
+    // (I - dt L) V** = V* with the same wall velocities, so it diffuses the step's g dt against
+    // the walls, unless its `lagged_pressure` form takes G P(t) out of V* first.
     void add_body_force_and_viscous_stress(particles_type& p, Scalar dt) {
         auto v = p[field::velocity];
         if constexpr (!viscous_type::implicit) add_viscous_stress(p, dt);
         Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
             if (weights_.is_fluid[i]) v[i] += dt * options_.sph.gravity;
         });
-        if constexpr (viscous_type::implicit) add_viscous_stress(p, dt);
+        if constexpr (viscous_type::implicit) {
+            // Incremental form (Goda 1979): the solve sees the net force g - G P(t) rather than g,
+            // so that a body at rest under a large viscosity is held by its pressure, not by
+            // viscous drag against the walls; V** gets G P(t) dt back and the projection stays
+            // the full one, V = V** - dt G P(t + dt).
+            if (options_.viscous.lagged_pressure) {
+                pressure_gradient(hood_, weights_, std::span<const Scalar>(p[field::pressure]), lagged_gradient_);
+                Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+                    if (weights_.is_fluid[i]) v[i] -= dt * lagged_gradient_[i];
+                });
+            }
+            add_viscous_stress(p, dt);
+            if (options_.viscous.lagged_pressure)
+                Neighbourhood_t::parallel_for(p.size(), [&](std::size_t i) {
+                    if (weights_.is_fluid[i]) v[i] += dt * lagged_gradient_[i];
+                });
+        }
     }
 
     void add_viscous_stress(particles_type& p, Scalar dt) {
@@ -476,7 +492,7 @@ private:
     SolveReport last_solve_, last_viscous_solve_;
     bool initialised_ = false;
     std::vector<Scalar> divergence_, position_divergence_;
-    std::vector<vec_type> scratch_, viscous_velocity_;
+    std::vector<vec_type> scratch_, viscous_velocity_, lagged_gradient_;
     std::vector<Scalar> law_pressure_;  // the pressure a pressure-dependent law reads (law_pressures)
     ViscousScratch<Scalar, Dim> viscous_scratch_;
     std::vector<unsigned char> wall_contact_;

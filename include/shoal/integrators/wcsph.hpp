@@ -145,6 +145,10 @@ public:
                 if (scheme != Scheme::symplectic)
                     throw invalid_argument("shoal: parameter 'scheme' = verlet is invalid: the implicit viscous step needs the "
                                            "symplectic scheme (Verlet's leapfrog has no single velocity to advance)");
+                if constexpr (requires { viscous.lagged_pressure; })
+                    if (viscous.lagged_pressure)
+                        throw invalid_argument("shoal: parameter 'lagged_pressure' = true is invalid for WCSPH: its pressure force is "
+                                               "in the step's rates already (valid: false)");
             }
         }
     };

@@ -42,6 +42,10 @@ struct BasicImplicitMorrisViscosity {
     int picard_iterations = 0;  ///< extra solves with mu_eff from the new velocity (0: frozen)
     double tolerance = 1e-8;    ///< CG relative residual
     int max_iterations = 2000;
+    /// ThreeStepISPH: the solve's right-hand side is V* - dt G P(t) (the incremental form), so that
+    /// a regularised yield law at rest is held by its pressure (docs/two_phase.md). WCSPH's
+    /// pressure force is in its rates already and refuses it.
+    bool lagged_pressure = false;
 
     void validate() const {
         if (picard_iterations < 0 || picard_iterations > 100)

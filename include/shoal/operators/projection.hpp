@@ -6,11 +6,15 @@
 /// One phase (Shao & Lo 2003): \f$ G_i = \sum_j m_j (P_i/\rho_i^2 + P_j/\rho_j^2)\nabla_i W_{ij} \f$
 /// and \f$ \nabla\cdot u_i = -\sum_j (m_j/\rho_i)(u_i - u_j)\cdot\nabla_i W_{ij} \f$.
 /// Several phases: the same sums in the number density \f$ \sigma = \rho/\rho_{0} \f$ and the
-/// reference volume \f$ V_{0,j} = m_j/\rho_{0,j} \f$, weights
-/// \f$ (V_{0,j}/\rho_{0,i})(P_i/\sigma_i^2 + P_j/\sigma_j^2) \f$ and \f$ V_{0,j}/\sigma_i \f$ (identical for
-/// one phase), so that a pressure continuous across an interface acts as
-/// \f$ \nabla P/\rho_{0,i} \f$ on either side (Hu & Adams 2006, J. Comput. Phys. 213). The volume
-/// forms \f$ m_j (P_i + P_j)/(\rho_i\rho_j) \f$ that WCSPH uses let a still ISPH tank drift.
+/// reference volume \f$ V_{0,j} = m_j/\rho_{0,j} \f$, with Hu & Adams's inter-particle pressure
+/// (J. Comput. Phys. 213, 2006) \f$ \tilde P_{ij} = (\rho_{0,i} P_j/\sigma_j^2 + \rho_{0,j} P_i/\sigma_i^2)
+/// /(\rho_{0,i} + \rho_{0,j}) \f$ in \f$ G_i = \sum_j (2 V_{0,j}/\rho_{0,i}) \tilde P_{ij} \nabla_i W_{ij} \f$
+/// (for one phase the symmetric form above) and the divergence adjoint to it, weight
+/// \f$ (V_{0,j}/\sigma_i)\, 2\rho_{0,j}/(\rho_{0,i} + \rho_{0,j}) \f$. A pressure difference across
+/// a pair then acts through the pair's mean density, as in the PPE's Morris rows, so a layered
+/// hydrostatic column is in balance on the rows next to an interface too; a wall pairs with the
+/// density of the fluid it bounds. The volume forms \f$ m_j (P_i + P_j)/(\rho_i\rho_j) \f$ that WCSPH
+/// uses let a still ISPH tank drift.
 
 #include <cstddef>
 #include <span>
@@ -67,17 +71,24 @@ struct ProjectionWeights {
 
     /// \brief Weight of P_of in G_i's pair (i, j): of = j (`grad_weight`) or of = i (`grad_self_weight`).
     [[nodiscard]] Scalar pressure_weight(std::size_t i, std::size_t j, std::size_t of) const {
-        if constexpr (Multiphase)
-            return mass[j] / (rho0[j] * rho0[i]) * inverse_density_squared[of];
-        else
+        if constexpr (Multiphase) {
+            // The inter-particle pressure's share of P_of: 2 rho0_i/(rho0_i + rho0_j) for P_j,
+            // 2 rho0_j/(rho0_i + rho0_j) for P_i (1 within a phase).
+            const Scalar rho0_pair = is_fluid[j] ? rho0[j] : rho0[i];
+            const Scalar share = (of == j ? rho0[i] : rho0_pair) * Scalar(2) / (rho0[i] + rho0_pair);
+            return mass[j] / (rho0[j] * rho0[i]) * share * inverse_density_squared[of];
+        } else
             return mass[j] * inverse_density_squared[of];
     }
     [[nodiscard]] Scalar grad_weight(std::size_t i, std::size_t j) const { return pressure_weight(i, j, j); }
     [[nodiscard]] Scalar grad_self_weight(std::size_t i, std::size_t j) const { return pressure_weight(i, j, i); }
-    /// \brief Weight of (u_i - u_j).grad W_ij in the divergence at i: m_j/rho_i or V0_j/sigma_i.
+    /// \brief Weight of (u_i - u_j).grad W_ij in the divergence at i: m_j/rho_i, or with several
+    /// phases V0_j/sigma_i times j's share 2 rho0_j/(rho0_i + rho0_j) (the gradient's adjoint).
     [[nodiscard]] Scalar div_weight(std::size_t i, std::size_t j) const {
-        if constexpr (Multiphase)
-            return mass[j] / rho0[j] * inverse_density[i];
+        if constexpr (Multiphase) {
+            const Scalar rho0_pair = is_fluid[j] ? rho0[j] : rho0[i];
+            return mass[j] / rho0[j] * inverse_density[i] * (rho0_pair * Scalar(2) / (rho0[i] + rho0_pair));
+        }
         else
             return mass[j] * inverse_density[i];
     }
