@@ -204,6 +204,9 @@ void configure(typename Solver::Options& o, const Options& opt) {
         o.max_velocity = std::max(2.5, 2.5 * piston_speed(opt));
         o.alpha = opt.alpha;
     }
+    // ISPH's implicit viscous step in its incremental form: the yield law's sand at rest is held
+    // by its pressure, not by viscous drag against the walls (docs/two_phase.md).
+    if constexpr (requires { o.pressure; o.viscous.lagged_pressure; }) o.viscous.lagged_pressure = true;
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
@@ -447,7 +450,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .text("control", opt.control, "FOLDER",
               "a --still run's output folder with the same options: metrics.csv gains wave_driven_rms_change, the RMS bed change "
               "less the still run's change at the same time")
-        .choice("solver", opt.solver, "wcsph (the validated two-phase path) or isph (the validated composition, experimental here)",
+        .choice("solver", opt.solver, "wcsph (the validated two-phase path) or isph (isph::Waves, the composition for waves, with the implicit "
+                "viscous step in its incremental form; experimental here: docs/beach.md)",
                 {"wcsph", "isph"})
         .choice("kernel", opt.kernel,
                 "auto (the solver's own: WCSPH the cubic spline, ISPH the quintic), cubic (the paper's), or quintic (carries "
