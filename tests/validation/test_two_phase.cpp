@@ -34,9 +34,6 @@ struct WcsphWaterSand : shoal::wcsph::Standard {
 struct IsphWaterSand : shoal::isph::Consistent {
     using rheology = WaterSand;
 };
-struct IsphWaterSandImplicit : IsphWaterSand {
-    using viscous = shoal::ImplicitMorrisViscosity;
-};
 constexpr double g = 9.81, rho_w = 1000, rho_s = shoal::default_sand_density;
 
 struct TwoPhaseErrors {
@@ -203,16 +200,25 @@ TEST_CASE("Two-phase tank at the extremes (WCSPH): viscosity ratios up to 1e7, 1
 }
 
 // ISPH with the implicit viscous step at the largest ratio, dt = 1e-3 s (the explicit viscous
-// limit would be 4e-6 s).
-TEST_CASE("Two-phase tank at the extremes (ISPH, implicit viscous step): Cross factor 1e5, 10^4 steps",
+// limit would be 4e-6 s), in its incremental form on isph::Waves (as under the yield law below):
+// finite, nothing across, the sand's top row within dx/10. Without the incremental form the
+// solve diffuses the step's g dt against the walls and the interface drifts (measured: sand top
+// row 1.15 dx, 22 particles across, pressure 31 % off).
+struct IsphWavesWaterSandImplicit : shoal::isph::Waves {
+    using rheology = WaterSand;
+    using viscous = shoal::ImplicitMorrisViscosity;
+};
+
+TEST_CASE("Two-phase tank at the extremes (ISPH, implicit incremental viscous step): Cross factor 1e5, 10^4 steps",
           "[validation][isph][two-phase][extremes][implicit]") {
-    using Solver = shoal::ThreeStepISPH<2, double, IsphWaterSandImplicit>;
-    const auto e = settle<Solver>(water_over_sand<Solver>(0.01, 1e5), 0.1, 0.05, 0.05, 0, 10000, 1e-3);
-    print("ISPH (implicit viscous step) small two-phase tank, Cross factor 1e5, dt 1e-3 s", e);
-    // Stability only: with the implicit step at dt = 1e-3 s this tank does not settle; over these
-    // 10 s the interface drifts (measured: sand top row 0.9 dx, 12 particles across, pressure
-    // 34 % off; the implicit solve still diffuses the step's g dt against the walls).
+    using Solver = shoal::ThreeStepISPH<2, double, IsphWavesWaterSandImplicit>;
+    auto o = water_over_sand<Solver>(0.01, 1e5);
+    o.viscous.lagged_pressure = true;
+    const auto e = settle<Solver>(o, 0.1, 0.05, 0.05, 0, 10000, 1e-3);
+    print("ISPH (Waves, implicit incremental viscous step) small two-phase tank, Cross factor 1e5, dt 1e-3 s", e);
     CHECK(e.finite);
+    CHECK(e.crossed == 0);
+    CHECK(e.sand_top_shift < 0.1);
 }
 
 // Density ratio up to 1:3 the small tank with sand of 1500, 2000 and 3000 kg/m^3
