@@ -71,13 +71,9 @@ struct ProjectionWeights {
 
     /// \brief Weight of P_of in G_i's pair (i, j): of = j (`grad_weight`) or of = i (`grad_self_weight`).
     [[nodiscard]] Scalar pressure_weight(std::size_t i, std::size_t j, std::size_t of) const {
-        if constexpr (Multiphase) {
-            // The inter-particle pressure's share of P_of: 2 rho0_i/(rho0_i + rho0_j) for P_j,
-            // 2 rho0_j/(rho0_i + rho0_j) for P_i (1 within a phase).
-            const Scalar rho0_pair = is_fluid[j] ? rho0[j] : rho0[i];
-            const Scalar share = (of == j ? rho0[i] : rho0_pair) * Scalar(2) / (rho0[i] + rho0_pair);
-            return mass[j] / (rho0[j] * rho0[i]) * share * inverse_density_squared[of];
-        } else
+        if constexpr (Multiphase)
+            return mass[j] / (rho0[j] * rho0[i]) * pair_share(i, j, of == i) * inverse_density_squared[of];
+        else
             return mass[j] * inverse_density_squared[of];
     }
     [[nodiscard]] Scalar grad_weight(std::size_t i, std::size_t j) const { return pressure_weight(i, j, j); }
@@ -85,12 +81,19 @@ struct ProjectionWeights {
     /// \brief Weight of (u_i - u_j).grad W_ij in the divergence at i: m_j/rho_i, or with several
     /// phases V0_j/sigma_i times j's share 2 rho0_j/(rho0_i + rho0_j) (the gradient's adjoint).
     [[nodiscard]] Scalar div_weight(std::size_t i, std::size_t j) const {
-        if constexpr (Multiphase) {
-            const Scalar rho0_pair = is_fluid[j] ? rho0[j] : rho0[i];
-            return mass[j] / rho0[j] * inverse_density[i] * (rho0_pair * Scalar(2) / (rho0[i] + rho0_pair));
-        }
+        if constexpr (Multiphase)
+            return mass[j] / rho0[j] * inverse_density[i] * pair_share(i, j, true);
         else
             return mass[j] * inverse_density[i];
+    }
+
+private:
+    /// \brief The inter-particle pressure's share in the pair (i, j): 2 rho0_j/(rho0_i + rho0_j)
+    /// (`of_partner`: P_i's share, and the divergence's weight) or 2 rho0_i/(rho0_i + rho0_j) (P_j's);
+    /// 1 within a phase. A wall j pairs with the density of the fluid i it bounds.
+    [[nodiscard]] Scalar pair_share(std::size_t i, std::size_t j, bool of_partner) const {
+        const Scalar rho0_pair = is_fluid[j] ? rho0[j] : rho0[i];
+        return (of_partner ? rho0_pair : rho0[i]) * Scalar(2) / (rho0[i] + rho0_pair);
     }
 };
 
