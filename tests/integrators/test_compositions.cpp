@@ -4,6 +4,7 @@
 // the wrong family does not (the static_assert where a solver is composed then names it).
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <type_traits>
 
 #include "shoal/boundary/concepts.hpp"
@@ -218,6 +219,56 @@ TEST_CASE("the Shepard-mean pressure a pressure-dependent law reads: a linear fi
         if ((p[shoal::field::position][i] - V(0.21, 0.11)).norm() < 1e-9) centre = i;
     CHECK(std::abs(mean[centre] - p[shoal::field::pressure][centre]) < 1e-6 * p[shoal::field::pressure][centre]);
     CHECK(mean[top] > 0);  // the surface particle's P = 0 is lifted to its layer's pressure
+}
+
+TEST_CASE("the law pressure's own-phase mean: a thin sand bed under water reads the sand's effective pressure, not the water's",
+          "[composition][yield]") {
+    using V = shoal::Vec<double, 2>;
+    using Solver = ThreeStepISPH<2, double, IsphSand>;
+    constexpr double dx = 0.02, g = 9.81, rho_w = 1000, rho_s = 2000, water_top = 0.3;
+    CHECK(Solver::Options{}.law_pressure_mean == shoal::LawPressureMean::own_phase);  // ISPH's default
+    Solver::Options o;
+    o.sph.dx = dx;
+    // A bed of `rows` sand rows under water, at the layered hydrostatic pressure; returns p' at
+    // the sand's top row, mid-tank: exact, from the own-phase mean and from the all-fluid mean.
+    auto effective_pressures = [&](int rows) {
+        const double sand_top = rows * dx;
+        Solver::state_type state;
+        auto& p = state.particles;
+        shoal::add_fluid_block(p, V(0, 0), V(0.4, sand_top), dx, rho_s, std::uint8_t{1});
+        shoal::add_fluid_block(p, V(0, sand_top), V(0.4, water_top), dx, rho_w, std::uint8_t{0});
+        shoal::Neighbourhood<2, double, Solver::kernel_type, Solver::search_type> hood(o.sph.h(), {});
+        hood.update(p[shoal::field::position]);
+        const auto x = p[shoal::field::position];
+        const auto phase = p[shoal::field::phase];
+        std::vector<double> rho(p.size()), all(p.size()), own(p.size());
+        std::size_t top = p.size();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double z = x[i][1];
+            rho[i] = phase[i] == 1 ? rho_s : rho_w;
+            p[shoal::field::pressure][i] = z >= sand_top ? rho_w * g * (water_top - z)
+                                                         : rho_w * g * (water_top - sand_top) + rho_s * g * (sand_top - z);
+            if (phase[i] == 1 && std::abs(x[i][0] - 0.21) < 1e-9 && std::abs(z - (sand_top - dx / 2)) < 1e-9) top = i;
+        }
+        REQUIRE(top < p.size());
+        shoal::mean_fluid_pressure(hood, p, std::span<const double>(rho), std::span<double>(all));
+        shoal::mean_fluid_pressure(hood, p, std::span<const double>(rho), std::span<double>(own), shoal::LawPressureMean::own_phase);
+        const double pore = rho_w * g * (water_top - x[top][1]);
+        return std::array<double, 3>{p[shoal::field::pressure][top] - pore, own[top] - pore, all[top] - pore};
+    };
+    // One row (the tip of a bed thinning to nothing): the own phase lies at the particle's height,
+    // so its mean is the exact p' = (rho_s - rho_w) g dx/2; the water above pulls the all-fluid
+    // mean below zero, a sand without strength.
+    const auto [exact1, own1, all1] = effective_pressures(1);
+    INFO("one row: p' exact " << exact1 << " Pa, own-phase mean " << own1 << " Pa, all-fluid mean " << all1 << " Pa");
+    CHECK(own1 == Approx(exact1).epsilon(1e-9));
+    CHECK(all1 < 0.5 * exact1);
+    // Five rows: the top row's own-phase mean leans on the rows below it and reads more than the
+    // exact p' (a stronger top row); both means are positive.
+    const auto [exact5, own5, all5] = effective_pressures(5);
+    INFO("five rows: p' exact " << exact5 << " Pa, own-phase mean " << own5 << " Pa, all-fluid mean " << all5 << " Pa");
+    CHECK(own5 >= exact5);
+    CHECK(all5 > 0);
 }
 
 }  // namespace test_compositions

@@ -464,17 +464,30 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
     });
 }
 
+/// \brief Which neighbours the law pressure's Shepard mean takes (mean_fluid_pressure).
+enum class LawPressureMean : unsigned char {
+    all_fluid,  ///< every fluid neighbour, whatever its phase
+    own_phase,  ///< the particle's own phase only: a sand's strength from the sand's pressure
+};
+
 /// \brief The pressure a pressure-dependent viscosity law reads at each fluid particle: the
 /// Shepard mean over its fluid neighbours and itself,
 /// \f$ \bar P_i = \sum_j (m_j/\rho_j) P_j W_{ij} / \sum_j (m_j/\rho_j) W_{ij} \f$. ISPH puts its Dirichlet
 /// P = 0 on the free-surface particles themselves, half a spacing below the surface; the mean
 /// gives them the pressure of the layer they sit in, so that the surface layer of a sand keeps
 /// its frictional strength (and a weakly compressible pressure's noise is smoothed).
+/// `LawPressureMean::own_phase` leaves the other phases out: a sand particle at a sand-water
+/// interface then reads the skeleton's pressure, where a mean over the water above it would
+/// dilute p' = P - p_w by the water's share of the support (at the tip of a bed one or two
+/// particles thick, most of it).
 template <class Hood, class P, class Scalar>
-void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const Scalar> rho, std::span<Scalar> out) {
+void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const Scalar> rho, std::span<Scalar> out,
+                         LawPressureMean neighbours = LawPressureMean::all_fluid) {
     const auto kind = particles[field::kind];
     const auto pressure = particles[field::pressure];
     const auto mass = particles[field::mass];
+    const auto phase = particles[field::phase];
+    const bool own_phase = neighbours == LawPressureMean::own_phase;
     const Scalar w0 = hood.W(Scalar(0));
     Hood::parallel_for(particles.size(), [&](std::size_t i) {
         if (kind[i] != ParticleKind::fluid) {
@@ -483,7 +496,7 @@ void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const S
         }
         Scalar wsum = w0 * mass[i] / rho[i], psum = wsum * pressure[i];
         hood.for_each_neighbour_r2(i, [&](std::size_t j, const auto&, Scalar r2) {
-            if (kind[j] != ParticleKind::fluid) return;
+            if (kind[j] != ParticleKind::fluid || (own_phase && phase[j] != phase[i])) return;
             const Scalar w = hood.W(std::sqrt(r2)) * mass[j] / rho[j];
             wsum += w;
             psum += w * pressure[j];
@@ -496,9 +509,10 @@ void mean_fluid_pressure(const Hood& hood, const P& particles, std::span<const S
 /// mean (mean_fluid_pressure) when a law reads them with its present parameters (`needed`, e.g.
 /// PhaseTable::reads_pressure), else 0 (such a law then ignores them).
 template <class Hood, class P, class Scalar>
-void law_pressures(const Hood& hood, const P& particles, std::span<const Scalar> rho, bool needed, std::vector<Scalar>& out) {
+void law_pressures(const Hood& hood, const P& particles, std::span<const Scalar> rho, bool needed, std::vector<Scalar>& out,
+                   LawPressureMean neighbours = LawPressureMean::all_fluid) {
     out.assign(particles.size(), Scalar(0));
-    if (needed) mean_fluid_pressure(hood, particles, rho, std::span<Scalar>(out));
+    if (needed) mean_fluid_pressure(hood, particles, rho, std::span<Scalar>(out), neighbours);
 }
 
 /// \brief No-slip ghost velocities \f$ 2 u_w - \sum_f v_f W_{wf} / \sum_f W_{wf} \f$ (as in

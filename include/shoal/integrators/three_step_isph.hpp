@@ -138,6 +138,10 @@ public:
         /// so beta = 1 damps it by exp(-pi omega dt / 2) per period; beta = 1/2 is neutral. Default:
         /// the composition's (isph::Waves: 1/2), else 1.
         double predictor_fraction = detail::predictor_fraction_of<Composition>();
+        /// The neighbours of a pressure-dependent law's Shepard-mean pressure (mean_fluid_pressure):
+        /// the particle's own phase, so that a thin sand bed under water keeps its strength
+        /// (docs/two_phase.md).
+        LawPressureMean law_pressure_mean = LawPressureMean::own_phase;
         void validate() const {
             sph.validate();
             PhaseTable<rheology_type>{rheology, sph.rho0}.validate();
@@ -370,9 +374,10 @@ private:
         const auto table = phases();
         const auto phase = p[field::phase];
         // A pressure-dependent law (a yield stress c + p' tan(phi)) reads the last step's pressure
-        // P(t), as its Shepard mean (law_pressures), and the height of r(t).
+        // P(t), as its Shepard mean over its own phase (law_pressures), and the height of r(t).
         if constexpr (pressure_dependent_v<rheology_type>)
-            law_pressures(hood_, p, std::span<const Scalar>(p[field::density]), table.reads_pressure(), law_pressure_);
+            law_pressures(hood_, p, std::span<const Scalar>(p[field::density]), table.reads_pressure(), law_pressure_,
+                          options_.law_pressure_mean);
         const auto x = p[field::position];
         auto mu_of = [&](std::size_t i, Scalar gamma_dot) {
             return table.particle_viscosity(phase[i], gamma_dot, std::span<const Scalar>(law_pressure_), i, x[i]);

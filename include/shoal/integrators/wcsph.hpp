@@ -124,6 +124,8 @@ public:
         double cfl = 0.2;         ///< dt <= cfl h / (c0 + |v|max)
         Scheme scheme = Scheme::symplectic;
         int verlet_euler_every = 40;  ///< Verlet: every this many steps an Euler step
+        /// The neighbours of a pressure-dependent law's Shepard-mean pressure (mean_fluid_pressure).
+        LawPressureMean law_pressure_mean = LawPressureMean::all_fluid;
 
         [[nodiscard]] double c0() const { return sound_speed > 0 ? sound_speed : 10 * max_velocity; }
         void validate() const {
@@ -423,7 +425,7 @@ private:
         // equation-of-state pressure (law_pressures) and the particle's height.
         if constexpr (pressure_dependent_v<Rheology>)
             law_pressures(hood_, p, std::span<const Scalar>(rho), PhaseTable<Rheology>{options_.rheology, options_.sph.rho0}.reads_pressure(),
-                          law_pressure_);
+                          law_pressure_, options_.law_pressure_mean);
         inv_rho_.resize(n);
         p_over_rho2_.resize(n);
         Neighbourhood_t::parallel_for(n, [&](std::size_t i) {
