@@ -12,7 +12,6 @@ int main(int argc, char** argv, const char* program, const char* about, Options 
         examples::prepare_output_folder(opt.out);
         if (opt.threads > 0) shoal::set_threads(opt.threads);
         if (opt.solver == "wcsph") return simulate_wcsph(program, opt, control);
-        std::fprintf(stderr, "%s: warning: ISPH on the two-phase beach is experimental (see docs/beach.md)\n", program);
         return simulate_isph(program, opt, control);
     });
 }

@@ -32,7 +32,7 @@
 namespace beach {
 
 struct Options : examples::RunControl {
-    std::string solver = "wcsph", out, gauges = "2,4,6,8,10", sand_law = "yield", viscous_step = "auto", kernel = "auto";
+    std::string solver = "isph", out, gauges = "2,4,6,8,10", sand_law = "yield", viscous_step = "auto", kernel = "auto";
     std::string control;  // a still run's output folder (--control): metrics.csv gains wave_driven_rms_change
     shoal::BeachGeometry geometry{};
     shoal::BeachMaterials materials{};
@@ -42,6 +42,7 @@ struct Options : examples::RunControl {
     std::string wave_theory = "linear", absorption = "on";
     double ramp_periods = 2;
     double dx = 0.04, t_end = 20.0, output_every = 0.1, vtu_every = 1.0, alpha = 0.1;
+    double ppe_morris_blend = 0.05;  // ISPH: lambda in (1 - lambda) D(G) + lambda L_Morris (configure)
     std::optional<double> dt;
     bool no_pictures = false, still = false, animate = false;
     double vertical_exaggeration = 1;  // the snapshots' (plot_beach.py reads it from run.toml)
@@ -210,6 +211,12 @@ void configure(typename Solver::Options& o, const Options& opt) {
     if constexpr (requires { o.pressure.refactor_every; }) o.pressure.refactor_every = opt.ppe_refactor_every;
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
+    // Where the water over the beach is two or three particles deep, the consistent PPE rows of
+    // the free surface's band reach into the sand, and D(G), blind to odd-even modes, lets its
+    // pressure swing by several kPa (p' from -5 to +11 kPa at 14 m in the still flume at 5 s);
+    // a share of Morris's compact rows damps them (docs/beach.md: 0.05, since 0.1 lets a water
+    // particle in the swash sink into the sand and stop the run).
+    if constexpr (requires { o.laplacian.morris_blend; }) o.laplacian.morris_blend = opt.ppe_morris_blend;
 }
 
 // The coastal outputs (include/shoal/scenes/wave_envelope.hpp, beach_measures.hpp). At every output: runup.csv,
@@ -450,8 +457,8 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .text("control", opt.control, "FOLDER",
               "a --still run's output folder with the same options: metrics.csv gains wave_driven_rms_change, the RMS bed change "
               "less the still run's change at the same time")
-        .choice("solver", opt.solver, "wcsph (the validated two-phase path) or isph (isph::Waves, the composition for waves, with the implicit "
-                "viscous step in its incremental form; experimental here: docs/beach.md)",
+        .choice("solver", opt.solver, "isph (the paper's method: isph::Waves, the composition for waves, with the implicit viscous step in "
+                "its incremental form) or wcsph (weakly compressible; its artificial viscosity damps the waves: docs/beach.md)",
                 {"wcsph", "isph"})
         .choice("kernel", opt.kernel,
                 "auto (the solver's own: WCSPH the cubic spline, ISPH the quintic), cubic (the paper's), or quintic (carries "
@@ -508,7 +515,11 @@ inline bool parse(int argc, const char* const* argv, const char* program, const 
         .number("output-every", opt.output_every, "SECONDS", "simulated time between gauge, profile and metrics rows", 1e-6, 1e5)
         .number("vtu-every", opt.vtu_every, "SECONDS", "simulated time between particle snapshots (VTU and PNG)", 1e-6, 1e5)
         .text("gauges", opt.gauges, "LIST", "wave gauge positions x1,x2,..., m from the wave-maker's rest position")
-        .number("alpha", opt.alpha, "NUMBER", "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0);
+        .number("alpha", opt.alpha, "NUMBER", "WCSPH artificial viscosity (Monaghan alpha)", 0.0, 2.0)
+        .number("ppe-morris-blend", opt.ppe_morris_blend, "NUMBER",
+                "ISPH: the share lambda of Morris's compact rows in the pressure operator, (1 - lambda) div(grad) + lambda Morris; "
+                "it damps odd-even pressure modes in the sand under shallow water",
+                0.0, 1.0);
     examples::declare_run_control(cli, opt, 1e5)
         .flag("no-pictures", opt.no_pictures, "skip the PNG snapshots")
         .number("vertical-exaggeration", opt.vertical_exaggeration, "FACTOR", "the snapshots' vertical scale over their horizontal one",

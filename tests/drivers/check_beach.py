@@ -59,8 +59,9 @@ for k, (exe, args, needle) in enumerate(bad):
     report(run.returncode == 2 and needle in run.stderr and not out.exists(), f"{Path(exe).name} {' '.join(args)}",
            f"exit {run.returncode}: {run.stderr.strip()}")
 
-summary = re.compile(r"^summary: particles=\d+ steps=\d+ sim_time=[0-9.e+-]+ wall_s=[0-9.e+-]+ particle_steps_per_s=[0-9.e+-]+$",
-                     re.M)
+# ISPH (the default) adds its pressure solve's figures to the summary line.
+summary = re.compile(r"^summary: particles=\d+ steps=\d+ sim_time=[0-9.e+-]+ wall_s=[0-9.e+-]+ particle_steps_per_s=[0-9.e+-]+"
+                     r"( ppe_iterations_mean=[0-9.e+-]+ ppe_share=[0-9.e+-]+)?$", re.M)
 for exe in (open_beach, seawall):
     name = Path(exe).name
     out = work / name
