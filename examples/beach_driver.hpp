@@ -212,10 +212,8 @@ void configure(typename Solver::Options& o, const Options& opt) {
     if constexpr (requires { o.pressure.hierarchy_reuse; }) o.pressure.hierarchy_reuse = opt.ppe_hierarchy_reuse;
     if constexpr (requires { o.pressure; }) examples::apply_krylov(opt, o.pressure);
     // Where the water over the beach is two or three particles deep, the consistent PPE rows of
-    // the free surface's band reach into the sand, and D(G), blind to odd-even modes, lets its
-    // pressure swing by several kPa (p' from -5 to +11 kPa at 14 m in the still flume at 5 s);
-    // a share of Morris's compact rows damps them (docs/beach.md: 0.05, since 0.1 lets a water
-    // particle in the swash sink into the sand and stop the run).
+    // the free surface's band reach into the sand, and D(G), blind to odd-even modes, lets the
+    // sand's pressure swing; a share of Morris's compact rows damps them (why 0.05: docs/beach.md).
     if constexpr (requires { o.laplacian.morris_blend; }) o.laplacian.morris_blend = opt.ppe_morris_blend;
 }
 
