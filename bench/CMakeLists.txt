@@ -38,6 +38,14 @@ elseif(SHOAL_BUILD_TESTS)
             $<TARGET_FILE:accuracy_vs_cost> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_vs_cost_reduced)
   set_tests_properties(bench_accuracy_vs_cost_reduced PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
+# The DualSPHysics peer benchmark's own checks, against a stand-in for DualSPHysics.
+if(SHOAL_BUILD_TESTS AND TARGET dam_break AND EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
+  find_program(SHOAL_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME bench_peer_dualsphysics_checks
+    COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_peer_dualsphysics.py
+            $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/peer_dualsphysics_check)
+  set_tests_properties(bench_peer_dualsphysics_checks PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
 
 add_executable(viscous_step_trade EXCLUDE_FROM_ALL viscous_step_trade.cpp)
 target_link_libraries(viscous_step_trade PRIVATE shoal::shoal shoal_warnings)

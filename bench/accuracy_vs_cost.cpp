@@ -363,7 +363,15 @@ std::vector<Config> grid(bool reduced) {
                 c.resolution = static_cast<double>(r);
                 out.push_back(c);
             }
-            if (solver == "wcsph-verlet") continue;  // WCSPH's other time scheme: the resolution sweep only
+            if (solver == "wcsph-verlet") {  // WCSPH's other time scheme: the resolution sweep and its Courant number
+                if (!reduced && problem == "dam_break")
+                    for (double cfl : {0.3, 0.4}) {
+                        Config c = base;
+                        c.cfl = cfl;
+                        out.push_back(c);
+                    }
+                continue;
+            }
             for (const std::string kernel : {"cubic", "wendland-c2", "wendland-c4", "quintic"}) {
                 if (kernel == base.kernel || (reduced && kernel != "wendland-c2")) continue;
                 Config c = base;
@@ -385,6 +393,11 @@ std::vector<Config> grid(bool reduced) {
                 for (double cfl : {0.1, 0.4}) {  // the adaptive dt's Courant number (Poiseuille: the viscous limit binds)
                     Config c = base;
                     c.cfl = cfl;
+                    out.push_back(c);
+                }
+                if (solver == "wcsph") {  // the symplectic scheme at the top of its stable range
+                    Config c = base;
+                    c.cfl = 0.8;
                     out.push_back(c);
                 }
                 if (solver == "isph") {  // the dam_break driver's ISPH choice

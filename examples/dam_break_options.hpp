@@ -39,9 +39,14 @@ struct Options : examples::RunControl {
 
 // The default Courant number. ISPH: 0.8, four times the library's 0.2, with the pressure limit
 // at 0.6 (the library's 0.4; a still tank goes unstable above about 0.7): on this dam break the
-// same front as with 0.4 and 0.4, in a little over half the steps (docs/performance.md). WCSPH:
-// the library's acoustic 0.2.
-inline double cfl_for(const Options& opt) { return opt.cfl.value_or(opt.solver == "isph" ? 0.8 : 0.2); }
+// same front as with 0.4 and 0.4, in a little over half the steps. WCSPH, symplectic: 0.4, twice
+// the library's acoustic 0.2, the same front and wall pressure in half the steps (stable up to
+// 0.8); Verlet: 0.2, as it blows up at 0.3 (bench/accuracy_vs_cost, docs/performance.md).
+inline double cfl_for(const Options& opt) {
+    if (opt.cfl) return *opt.cfl;
+    if (opt.solver == "isph") return 0.8;
+    return opt.wcsph_scheme == "verlet" ? 0.2 : 0.4;
+}
 
 inline std::vector<double> parse_heights(const std::string& text, double tank_height) {
     return examples::parse_number_list("probe-heights", text, 0.0, tank_height, false, "height (m)");
@@ -72,7 +77,7 @@ inline bool parse(int argc, const char* const* argv, Options& opt) {
         .optional_number("dt", opt.dt, "SECONDS", "fixed time step (none: adaptive)", 1e-9, 1.0)
         .optional_number("cfl", opt.cfl, "NUMBER",
                          "adaptive dt: Courant number C, dt <= C h / |V|max (ISPH) or C h / (c0 + |V|max) (WCSPH); "
-                         "none: 0.8 for isph, 0.2 for wcsph (docs/performance.md)",
+                         "none: 0.8 for isph; for wcsph 0.4 symplectic, 0.2 verlet (docs/performance.md)",
                          1e-3, 1.0)
         .number("pressure-cfl", opt.pressure_cfl, "NUMBER",
                 "ISPH: adaptive dt also <= C_p h / sqrt(P_max / rho), the speed of the pressure field, P_max at most 4 rho g times "

@@ -22,6 +22,7 @@
 #include "shoal/core/domain.hpp"
 #include "shoal/core/errors.hpp"
 #include "shoal/core/fields.hpp"
+#include "shoal/core/parallel.hpp"
 #include "shoal/integrators/concepts.hpp"
 #include "shoal/integrators/time_step.hpp"
 #include "shoal/io/checkpoint.hpp"
@@ -110,10 +111,16 @@ inline double next_multiple(double time, double every) {
 }
 
 /// Throws numerical_failure naming the first particle whose position or velocity is not finite.
+/// The check runs on all threads; only a failure is searched for serially, to name the first.
 template <class P>
 void check_finite(const P& p, std::size_t step, double time) {
     const auto x = p[field::position];
     const auto v = p[field::velocity];
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+    bool finite = true;
+    SHOAL_OMP(parallel for schedule(static) reduction(&& : finite))
+    for (std::ptrdiff_t k = 0; k < n; ++k) finite = finite && x[static_cast<std::size_t>(k)].allFinite() && v[static_cast<std::size_t>(k)].allFinite();
+    if (finite) return;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const char* what = !x[i].allFinite() ? "position" : !v[i].allFinite() ? "velocity" : nullptr;
         if (what)
@@ -152,22 +159,21 @@ void check_density(const Solver& solver, const P& p, double bound, std::size_t s
         const auto rho = p[field::density];
         const auto kind = p[field::kind];
         const auto phase = p[field::phase];
+        auto compression = [&](std::size_t i) {
+            return kind[i] == ParticleKind::fluid ? static_cast<double>(rho[i]) / phases.rho0(phase[i]) - 1 : 0.0;
+        };
         double worst = 0;
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        SHOAL_OMP(parallel for schedule(static) reduction(max : worst))  // on all threads; the particle is found only on a failure
+        for (std::ptrdiff_t k = 0; k < n; ++k) worst = std::max(worst, compression(static_cast<std::size_t>(k)));
+        if (!(worst > bound)) return;
         std::size_t worst_i = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (kind[i] != ParticleKind::fluid) continue;
-            const double e = static_cast<double>(rho[i]) / phases.rho0(phase[i]) - 1;
-            if (e > worst) {
-                worst = e;
-                worst_i = i;
-            }
-        }
-        if (worst > bound)
-            throw numerical_failure("shoal: density error beyond its bound after step " + std::to_string(step) + " at t = " +
-                                    to_text(time) + " s: particle " + std::to_string(worst_i) + " at " +
-                                    Domain<P::dim, typename P::scalar_type>::format(p[field::position][worst_i]) + " has rho = " +
-                                    to_text(static_cast<double>(rho[worst_i])) + ", (rho - rho0)/rho0 = " + to_text(worst) +
-                                    " > max_density_error = " + to_text(bound) + " (a sign of a blow-up: lower dt)");
+        while (compression(worst_i) != worst) ++worst_i;  // the first particle at the maximum
+        throw numerical_failure("shoal: density error beyond its bound after step " + std::to_string(step) + " at t = " +
+                                to_text(time) + " s: particle " + std::to_string(worst_i) + " at " +
+                                Domain<P::dim, typename P::scalar_type>::format(p[field::position][worst_i]) + " has rho = " +
+                                to_text(static_cast<double>(rho[worst_i])) + ", (rho - rho0)/rho0 = " + to_text(worst) +
+                                " > max_density_error = " + to_text(bound) + " (a sign of a blow-up: lower dt)");
     }
 }
 

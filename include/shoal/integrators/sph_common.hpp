@@ -164,6 +164,17 @@ public:
         for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
     }
 
+    /// \brief `parallel_for` for loops whose work sits on a few of the indices (the wall
+    /// particles, stored together after the fluid): chunks of 256 handed out as threads come
+    /// free, so that one thread does not get all of it. Each f(i) writes only what belongs to i,
+    /// so the results do not depend on which thread ran it.
+    template <class F>
+    static void parallel_for_uneven(std::size_t n, F&& f) {
+        const auto count = static_cast<std::ptrdiff_t>(n);
+        SHOAL_OMP(parallel for schedule(dynamic, 256))
+        for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
+    }
+
     /// \brief Visits neighbours j of i with `f(j, rij, r, gradW_ij)`.
     template <class F>
     void for_each_neighbour(std::size_t i, F&& f) const {
@@ -440,7 +451,7 @@ void update_wall_state(const Hood& hood, const P& particles, const SphParameters
     const auto pressure = particles[field::pressure];
     walls.resize(particles.size());
     const auto n = particles.size();
-    Hood::parallel_for(n, [&](std::size_t w) {
+    Hood::parallel_for_uneven(n, [&](std::size_t w) {
         if (kind[w] != ParticleKind::wall) return;
         Scalar wsum = 0, psum = 0;
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero(), hsum = Vec<Scalar, Dim>::Zero();
@@ -521,7 +532,7 @@ void law_pressures(const Hood& hood, const P& particles, std::span<const Scalar>
 template <class Hood, int Dim, class Scalar>
 void wall_ghost_velocities(const Hood& hood, std::span<const unsigned char> is_fluid, std::span<const Vec<Scalar, Dim>> v,
                            std::span<Vec<Scalar, Dim>> ghost) {
-    Hood::parallel_for(v.size(), [&](std::size_t w) {
+    Hood::parallel_for_uneven(v.size(), [&](std::size_t w) {
         if (is_fluid[w]) return;
         Scalar wsum = 0;
         Vec<Scalar, Dim> vsum = Vec<Scalar, Dim>::Zero();

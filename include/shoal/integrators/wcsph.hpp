@@ -215,11 +215,17 @@ public:
     [[nodiscard]] TimeStepLimits limits(const state_type& state) const {
         const auto& p = state.particles;
         const double h = options_.sph.h();
+        const auto v = p[field::velocity];
+        const auto acc = p[field::acceleration];
+        const auto kind = p[field::kind];
         double vmax = 0, amax = options_.sph.gravity.norm();
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (!detail::is_fluid(p, i)) continue;
-            vmax = std::max(vmax, static_cast<double>(p[field::velocity][i].norm()));
-            amax = std::max(amax, static_cast<double>(p[field::acceleration][i].norm()));
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        SHOAL_OMP(parallel for schedule(static) reduction(max : vmax, amax))  // maxima: the same for any thread count
+        for (std::ptrdiff_t k = 0; k < n; ++k) {
+            const auto i = static_cast<std::size_t>(k);
+            if (kind[i] != ParticleKind::fluid) continue;
+            vmax = std::max(vmax, static_cast<double>(v[i].norm()));
+            amax = std::max(amax, static_cast<double>(acc[i].norm()));
         }
         TimeStepLimits l;
         l.cfl = options_.cfl * h / (options_.c0() + vmax);
@@ -415,7 +421,7 @@ private:
         update_fluid_pressure(p);
         // Walls: pressure extrapolated from the fluid, density from the inverse equation of state.
         update_wall_state(hood_, p, options_.sph, std::span<const Scalar>(rho), walls_);
-        Neighbourhood_t::parallel_for(n, [&](std::size_t w) {
+        Neighbourhood_t::parallel_for_uneven(n, [&](std::size_t w) {
             if (is_fluid_[w]) return;
             const Scalar sum = walls_.weight_sum[w] > Scalar(0) ? walls_.fluid_pressure[w] + walls_.hydrostatic[w] : Scalar(0);
             P[w] = std::max(sum, Scalar(0));  // a wall does not pull on the fluid
