@@ -28,23 +28,23 @@ endif()
 target_compile_definitions(accuracy_vs_cost PRIVATE
   SHOAL_VALIDATION_DATA_DIR="${SHOAL_VALIDATION_DATA_DIR}"
   SHOAL_PLOT_ACCURACY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy_vs_cost.py")
-# The study compares the dam break with Martin & Moyce's table: its test needs the data.
+# The study and the DualSPHysics peer benchmark compare the dam break with Martin & Moyce's
+# table: their tests need the data.
 if(SHOAL_BUILD_TESTS AND NOT EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
-  message(WARNING "validation data not found in ${SHOAL_VALIDATION_DATA_DIR}: the accuracy study's test is left out")
+  message(WARNING "validation data not found in ${SHOAL_VALIDATION_DATA_DIR}: the accuracy study's and the peer benchmark's tests are left out")
 elseif(SHOAL_BUILD_TESTS)
   find_program(SHOAL_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_test(NAME bench_accuracy_vs_cost_reduced
     COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_accuracy_vs_cost.py
             $<TARGET_FILE:accuracy_vs_cost> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_vs_cost_reduced)
-  set_tests_properties(bench_accuracy_vs_cost_reduced PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
-endif()
-# The DualSPHysics peer benchmark's own checks, against a stand-in for DualSPHysics.
-if(SHOAL_BUILD_TESTS AND TARGET dam_break AND EXISTS "${SHOAL_VALIDATION_DATA_DIR}/dambreak_martin_moyce_1952_front.csv")
-  find_program(SHOAL_BENCH_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  add_test(NAME bench_peer_dualsphysics_checks
-    COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_peer_dualsphysics.py
-            $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/peer_dualsphysics_check)
-  set_tests_properties(bench_peer_dualsphysics_checks PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
+  set(_bench_tests bench_accuracy_vs_cost_reduced)
+  if(TARGET dam_break)  # the peer benchmark's own checks, against a stand-in for DualSPHysics
+    add_test(NAME bench_peer_dualsphysics_checks
+      COMMAND ${SHOAL_BENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_peer_dualsphysics.py
+              $<TARGET_FILE:dam_break> ${CMAKE_CURRENT_BINARY_DIR}/peer_dualsphysics_check)
+    list(APPEND _bench_tests bench_peer_dualsphysics_checks)
+  endif()
+  set_tests_properties(${_bench_tests} PROPERTIES LABELS "bench" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
 add_executable(viscous_step_trade EXCLUDE_FROM_ALL viscous_step_trade.cpp)

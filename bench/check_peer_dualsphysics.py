@@ -42,8 +42,7 @@ report(r.returncode == 2 and "--case" in r.stderr, "a missing case is refused na
 # has 10 %; delayed by T = 0.2 it is found again by the shift (its shifted error is the interpolation's).
 experiment = [(0.5, 1.2), (1.0, 1.5), (2.0, 2.5), (3.0, 3.5)]
 history = [(0.1 * k, 1 + 0.1 * k * (1 + 0.1 * k) / 2) for k in range(0, 40)]
-exact = [(T, Z) for T, Z in experiment]
-report(peer.max_front_error(exact, experiment) == 0.0, "the experiment against itself has no front error")
+report(peer.max_front_error(experiment, experiment) == 0.0, "the experiment against itself has no front error")
 ahead = [(T, 1.1 * Z) for T, Z in experiment]
 report(abs(peer.max_front_error(ahead, experiment) - 0.1) < 1e-12, "a front 10 % ahead has a 10 % error")
 fine = [(0.01 * k, 1 + 0.01 * k) for k in range(0, 400)]  # Z = 1 + T

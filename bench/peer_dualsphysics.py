@@ -152,7 +152,7 @@ def run_pysph_rows(threads, out):
 
 def finish(row, experiment):
     row["particle_steps_per_s"] = row["particles"] * row["steps"] / row["wall_s"]
-    row["wall_s_per_sim_s"] = row["wall_s"] / row["sim_time"] if row["sim_time"] == row["sim_time"] else math.nan
+    row["wall_s_per_sim_s"] = row["wall_s"] / row["sim_time"]  # NaN where the code ran a fixed step count (PySPH)
     history = front_history(row.pop("front"))
     row["front_error"] = max_front_error(history, experiment) if len(history) > 1 else math.nan
     row["front_error_shifted"] = shifted_front_error(history, experiment) if len(history) > 1 else math.nan
@@ -207,7 +207,7 @@ def main():
         w.writerows(rows)
 
     def pct(e):
-        return "" if e != e else f"{100 * e:+.1f} %" if e != math.inf else "none"
+        return "" if math.isnan(e) else f"{100 * e:+.1f} %" if e != math.inf else "none"
 
     print(f"dam break 1 m x 2 m, dx = 0.01 m, {args.t_end:g} s simulated, {args.rounds} round(s), "
           f"{time.strftime('%Y-%m-%d %H:%M', time.gmtime(start))} UTC, {os.uname().nodename}, {os.cpu_count()} CPUs; "
@@ -216,8 +216,8 @@ def main():
     print("| code, scheme | threads | particles | steps | wall s per simulated s | particle-steps/s | front error (raw / shifted) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
-        per = "" if r["wall_s_per_sim_s"] != r["wall_s_per_sim_s"] else f"{r['wall_s_per_sim_s']:.1f}"
-        front = "" if r["front_error"] != r["front_error"] else f"{pct(r['front_error'])} / {pct(r['front_error_shifted'])}"
+        per = "" if math.isnan(r["wall_s_per_sim_s"]) else f"{r['wall_s_per_sim_s']:.1f}"
+        front = "" if math.isnan(r["front_error"]) else f"{pct(r['front_error'])} / {pct(r['front_error_shifted'])}"
         print(f"| {r['code']}, {r['scheme']} | {r['threads']} | {r['particles']} | {r['steps']} | {per} | "
               f"{r['particle_steps_per_s']:.3g} | {front} |")
     print()
